@@ -1,0 +1,64 @@
+"""The ``tamp-mj`` command line: one subcommand per stage, errors as one line.
+
+Each subcommand lives in :mod:`tamp_mj.commands` and is imported only when it runs, so
+``tamp-mj plan`` never pays for importing MuJoCo or OMPL (whole-process planning time
+is one of our benchmarks).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from tamp_mj import __version__
+from tamp_mj.errors import TampError
+
+#: subcommand -> (module under tamp_mj.commands, one-line help)
+COMMANDS: dict[str, tuple[str, str]] = {
+    "plan": ("plan", "solve a PDDL domain + problem with the FF task planner"),
+    "check": ("check", "validate a TAMP configuration against its PDDL files and scene"),
+    "solve": ("solve", "solve a TAMP configuration (task + motion), optionally simulate it"),
+    "simulate": ("simulate", "replay a task file under MuJoCo dynamics and check it"),
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that exits with code 2 and one line (no usage dump) on bad arguments."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="tamp-mj", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"tamp-mj {__version__}")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks of errors")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for name, (module_name, help_text) in COMMANDS.items():
+        module = importlib.import_module(f"tamp_mj.commands.{module_name}")
+        cmd = sub.add_parser(name, help=help_text, description=help_text)
+        cmd.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+        module.add_arguments(cmd)
+        cmd.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args._run(args))
+    except TampError as exc:
+        if args.debug:
+            raise
+        print(f"tamp-mj {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"tamp-mj {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,15 @@
+"""`tamp-mj solve` (filled in by its issue)."""
+
+from __future__ import annotations
+
+import argparse
+
+from tamp_mj.errors import TampError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("inputs", nargs="*")
+
+
+def run(args: argparse.Namespace) -> int:
+    raise TampError("'solve' is not implemented yet")

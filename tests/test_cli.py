@@ -1,0 +1,31 @@
+"""The CLI skeleton: version, argument errors and library errors exit cleanly."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from tamp_mj import __version__
+from tamp_mj.cli import main
+
+
+def _run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "tamp_mj", *args], capture_output=True, text=True, timeout=120
+    )
+
+
+def test_version(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0
+    assert __version__ in capsys.readouterr().out
+
+
+def test_unknown_subcommand_exits_2_without_traceback() -> None:
+    proc = _run("frobnicate")
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert "invalid choice" in proc.stderr
