@@ -1,0 +1,198 @@
+"""Typed model of a TAMP configuration: what the reader produces and the client consumes.
+
+Every value remembers where it was written (:class:`Source`), so that validation and the
+client can name file, line and element when something does not fit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from tamp_mj.errors import ConfigError
+from tamp_mj.geometry import Pose
+
+#: Action kinds the client knows how to ground (the element tag, lower case).
+ACTION_KINDS = ("pick", "place", "move")
+
+#: Pose orientation conventions: ``quaternion`` = ``x y z qx qy qz qw``,
+#: ``axis-angle`` = ``x y z vx vy vz theta`` (theta in rad).
+ORIENTATIONS = ("quaternion", "axis-angle")
+
+
+@dataclass(frozen=True, slots=True)
+class Source:
+    """Where a value was written: file, line and element tag."""
+
+    path: Path
+    line: int | None
+    element: str
+
+    def error(self, message: str) -> ConfigError:
+        return ConfigError(message, path=self.path, line=self.line, element=self.element)
+
+
+@dataclass(frozen=True, slots=True)
+class FileRef:
+    """A file named in the configuration, resolved relative to the configuration file."""
+
+    raw: str
+    path: Path
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class Controls:
+    """A control vector as written (normalized Kautham controls of some control set)."""
+
+    values: tuple[float, ...]
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class GraspConf:
+    """A named grasp (or place) configuration candidate given in controls."""
+
+    name: str
+    values: tuple[float, ...]
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class GraspTransform:
+    """A named grasp as the tool-site pose in the object frame (``Grasptransf``)."""
+
+    name: str
+    transform: Pose
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class PoseSpec:
+    pose: Pose
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class PoseRegion:
+    """Place region: x, y uniform in the box, z and upright orientation fixed."""
+
+    xmin: float
+    xmax: float
+    ymin: float
+    ymax: float
+    z: float
+    quat: tuple[float, float, float, float]  # w x y z
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class Ref:
+    """A scene reference (``Rob``, ``Obj``, ``Link``): a name or a Kautham index."""
+
+    value: str | int
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class ObjectState:
+    """Initial pose of a scene object; ``name`` is the symbol, ``body`` the scene name."""
+
+    name: str
+    body: str
+    pose: Pose
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class RobotState:
+    """Initial robot: its PDDL symbol, the active control file and its controls."""
+
+    name: str
+    control_file: FileRef | None
+    controls: Controls
+    source: Source
+
+
+@dataclass(frozen=True, slots=True)
+class ActionSpec:
+    """One ``Pick``/``Place``/``Move`` element: PDDL symbols plus the geometry to ground it."""
+
+    kind: str
+    symbols: tuple[str, ...]
+    source: Source
+    robot: Ref | None = None
+    obj: Ref | None = None
+    link: Ref | None = None
+    control_file: FileRef | None = None
+    region_controls: Controls | None = None
+    grasps: tuple[GraspConf, ...] = ()
+    grasp_transforms: tuple[GraspTransform, ...] = ()
+    pose: PoseSpec | None = None
+    pose_region: PoseRegion | None = None
+    from_controls: Controls | None = None
+    to_controls: Controls | None = None
+
+    @property
+    def key(self) -> tuple[str, ...]:
+        """Lower-case (action, symbols...) tuple, compared with a ground action's."""
+        return (self.kind, *(s.lower() for s in self.symbols))
+
+    def label(self) -> str:
+        return f"({' '.join((self.kind, *self.symbols))})"
+
+
+@dataclass(frozen=True, slots=True)
+class ActionMatch:
+    """The element that grounds a ground action; ``reversed`` for a Move used backwards."""
+
+    spec: ActionSpec
+    reversed: bool = False
+
+    @property
+    def from_controls(self) -> Controls | None:
+        return self.spec.to_controls if self.reversed else self.spec.from_controls
+
+    @property
+    def to_controls(self) -> Controls | None:
+        return self.spec.from_controls if self.reversed else self.spec.to_controls
+
+
+@dataclass(frozen=True)
+class TampConfig:
+    """A parsed TAMP configuration. ``problems`` are the reader's (structural) findings."""
+
+    path: Path
+    dialect: str
+    orientation: str
+    domain: FileRef | None
+    problem: FileRef | None
+    scene: FileRef | None
+    kautham: FileRef | None
+    directory: str | None
+    objects: tuple[ObjectState, ...]
+    robots: tuple[RobotState, ...]
+    actions: tuple[ActionSpec, ...]
+    source: Source
+    actions_source: Source
+    problems: tuple[ConfigError, ...] = field(default=())
+
+    def find_action(self, name: str, args: tuple[str, ...] | list[str]) -> ActionMatch | None:
+        """The element for a ground action; a Move also serves the opposite direction."""
+        key = (name.lower(), *(a.lower() for a in args))
+        for spec in self.actions:
+            if spec.key == key:
+                return ActionMatch(spec)
+        if key[0] == "move" and len(key) == 4:
+            back = ("move", key[1], key[3], key[2])
+            for spec in self.actions:
+                if spec.key == back:
+                    return ActionMatch(spec, reversed=True)
+        return None
+
+    def object_body(self, symbol: str) -> str | None:
+        """Scene name of a PDDL object, from the initial state (``kthname``), if listed."""
+        for obj in self.objects:
+            if obj.name.lower() == symbol.lower():
+                return obj.body
+        return None

@@ -1,0 +1,363 @@
+"""Validation of a TAMP configuration before planning (``tamp-mj check``).
+
+Every name is resolved against the PDDL domain and problem and against the MuJoCo scene,
+every control vector against its control set, and every ground action the task planner
+can produce must have an element that grounds it. All problems are returned, each naming
+file, line and element, with the valid choices where there is a finite set of them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from tamp_mj.config.model import ACTION_KINDS, ActionSpec, Controls, FileRef, Ref, TampConfig
+from tamp_mj.errors import ConfigError, PositionedError, TampError
+
+if TYPE_CHECKING:
+    from tamp_mj.controls import ControlSet
+    from tamp_mj.task import Domain, Problem
+    from tamp_mj.world import World
+
+#: The link objects attach to when a Pick names none.
+DEFAULT_LINK = "arm_7_link"
+_CONTROL_TOLERANCE = 1e-9
+
+
+def robot_links(world: World) -> tuple[str, ...]:
+    """Names of the robot's bodies in model order; a ``Link`` index counts in this list."""
+    return tuple(world.robot.links)
+
+
+def robot_name(world: World) -> str:
+    return str(world.robot.name)
+
+
+def resolve_link(ref: Ref | None, world: World) -> str:
+    """Body name of a ``Link`` (a name, or an index into :func:`robot_links`)."""
+    if ref is None:
+        return DEFAULT_LINK
+    links = robot_links(world)
+    if isinstance(ref.value, int):
+        if ref.value >= len(links):
+            raise ref.source.error(
+                f"link index {ref.value} out of range: the robot has {len(links)} links "
+                f"(0..{len(links) - 1}: {', '.join(links)})"
+            )
+        return links[ref.value]
+    if ref.value not in links:
+        raise ref.source.error(f"unknown link {ref.value!r}; valid: {', '.join(links)}")
+    return ref.value
+
+
+def resolve_object(spec: ActionSpec, config: TampConfig, world: World) -> str:
+    """Scene object of a Pick/Place: ``Obj``, else the initial state's ``kthname``, else the
+    PDDL symbol itself when the scene has an object of that name."""
+    valid = tuple(world.objects)
+    if spec.obj is not None:
+        name = str(spec.obj.value)
+        if isinstance(spec.obj.value, int):
+            if spec.obj.value >= len(valid):
+                raise spec.obj.source.error(
+                    f"object index {spec.obj.value} out of range (0..{len(valid) - 1}: "
+                    f"{', '.join(valid)})"
+                )
+            return valid[spec.obj.value]
+        if name not in valid:
+            raise spec.obj.source.error(f"unknown scene object {name!r}; valid: "
+                                        f"{', '.join(valid)}")
+        return name
+    symbol = spec.symbols[1] if len(spec.symbols) > 1 else ""
+    body = config.object_body(symbol)
+    if body is not None and body in valid:
+        return body
+    if symbol in valid:
+        return symbol
+    raise spec.source.error(
+        f"cannot tell which scene object {symbol!r} is: add <Obj> (one of "
+        f"{', '.join(valid)}) or an initial <Object name={symbol!r} kthname=..>"
+    )
+
+
+@dataclass
+class _Checker:
+    config: TampConfig
+    world: Any = None
+    problems: list[PositionedError] = field(default_factory=list)
+    control_sets: dict[Path, Any] = field(default_factory=dict)
+    domain: Any = None
+    problem: Any = None
+
+    def add(self, err: PositionedError) -> None:
+        self.problems.append(err)
+
+    def file_exists(self, ref: FileRef | None, what: str) -> bool:
+        if ref is None:
+            return False
+        if ref.path.is_file():
+            return True
+        hint = "paths are relative to the configuration file"
+        if self.config.directory is not None:
+            hint += f" (the Kautham <directory> {self.config.directory!r} is not used)"
+        self.add(ref.source.error(f"{what} not found: {ref.path} ({hint})"))
+        return False
+
+    # ---- PDDL ---------------------------------------------------------------------------
+
+    def load_pddl(self) -> None:
+        from tamp_mj.task import parse_domain, parse_problem
+
+        cfg = self.config
+        if not self.file_exists(cfg.domain, "PDDL domain file"):
+            return
+        assert cfg.domain is not None
+        try:
+            self.domain = parse_domain(cfg.domain.path)
+        except PositionedError as exc:
+            self.add(exc)
+            return
+        if not self.file_exists(cfg.problem, "PDDL problem file"):
+            return
+        assert cfg.problem is not None
+        try:
+            self.problem = parse_problem(cfg.problem.path, self.domain)
+        except PositionedError as exc:
+            self.add(exc)
+
+    def pddl_names(self) -> None:
+        domain: Domain = self.domain
+        problem: Problem = self.problem
+        objects = {name.lower(): (name, typ) for name, typ in problem.objects.items()}
+        listing = ", ".join(problem.objects)
+        for robot in self.config.robots:
+            if robot.name.lower() not in objects:
+                self.add(robot.source.error(
+                    f"robot {robot.name!r} is not an object of the PDDL problem; valid: {listing}"
+                ))
+        for obj in self.config.objects:
+            # without kthname the paper's template names the scene object, not a symbol
+            if obj.name != obj.body and obj.name.lower() not in objects:
+                self.add(obj.source.error(
+                    f"object {obj.name!r} is not an object of the PDDL problem; valid: {listing}"
+                ))
+        seen: dict[tuple[str, ...], ActionSpec] = {}
+        for spec in self.config.actions:
+            schema = domain.actions.get(spec.kind)
+            if schema is None:
+                self.add(spec.source.error(
+                    f"no PDDL action {spec.kind!r} in the domain; valid: "
+                    f"{', '.join(domain.actions)}"
+                ))
+                continue
+            if spec.kind not in ACTION_KINDS:
+                self.add(spec.source.error(
+                    f"action {spec.kind!r} has no geometric grounding in tamp-mj; elements "
+                    f"are: {', '.join(k.capitalize() for k in ACTION_KINDS)}"
+                ))
+            params = schema.parameters
+            if len(spec.symbols) != len(params):
+                sig = " ".join(f"{v} - {t}" for v, t in params)
+                self.add(spec.source.error(
+                    f"{spec.label()} has {len(spec.symbols)} symbols but the PDDL action "
+                    f"({schema.name} {sig}) takes {len(params)}"
+                ))
+                continue
+            for symbol, (var, typ) in zip(spec.symbols, params, strict=True):
+                found = objects.get(symbol.lower())
+                if found is None:
+                    self.add(spec.source.error(
+                        f"{symbol!r} ({var} of {schema.name}) is not an object of the PDDL "
+                        f"problem; valid: {listing}"
+                    ))
+                elif found[1].lower() not in domain.subtypes(typ):
+                    self.add(spec.source.error(
+                        f"{symbol!r} is a {found[1]}, but {var} of {schema.name} must be a {typ}"
+                    ))
+            if spec.key in seen:
+                self.add(spec.source.error(
+                    f"{spec.label()} is given twice (first at line {seen[spec.key].source.line})"
+                ))
+            seen.setdefault(spec.key, spec)
+
+    def coverage(self) -> None:
+        from tamp_mj.task import reachable_actions
+
+        try:
+            ground = reachable_actions(self.domain, self.problem)
+        except TampError as exc:
+            self.add(self.config.source.error(f"cannot ground the PDDL task: {exc}"))
+            return
+        for action in ground:
+            if self.config.find_action(action.name, action.args) is None:
+                self.add(self.config.actions_source.error(
+                    f"no element grounds the ground action {action} that the task planner can "
+                    f"produce: add {_element_hint(action.name, action.args)}"
+                ))
+
+    # ---- scene --------------------------------------------------------------------------
+
+    def load_world(self) -> None:
+        from tamp_mj.world import World
+
+        ref = self.config.scene
+        if not self.file_exists(ref, "scene file"):
+            return
+        assert ref is not None
+        head = ref.path.read_bytes()[:4096].decode("utf-8", "replace")
+        if "<mujoco" not in head:
+            kind = "a Kautham problem file" if "<Problem" in head else "not an MJCF file"
+            self.add(ref.source.error(
+                f"{ref.path.name} is {kind}, but tamp-mj needs a MuJoCo (MJCF) scene: name "
+                'one with <scene name="scene.xml"/> in <Problemfiles>, e.g. '
+                "tamp_mj/assets/tiago_kitchen/scene.xml"
+            ))
+            return
+        try:
+            self.world = World.load(ref.path)
+        except TampError as exc:
+            self.add(ref.source.error(f"cannot load the scene: {exc}"))
+
+    def scene_names(self) -> None:
+        world = self.world
+        valid = tuple(world.objects)
+        for obj in self.config.objects:
+            if obj.body not in valid:
+                self.add(obj.source.error(
+                    f"unknown scene object {obj.body!r}; valid: {', '.join(valid)}"
+                ))
+        robot = robot_name(world)
+        for spec in self.config.actions:
+            if spec.robot is not None and spec.robot.value not in (0, robot):
+                self.add(spec.robot.source.error(
+                    f"unknown robot {spec.robot.value!r}; valid: {robot} (or index 0)"
+                ))
+            if spec.kind in ("pick", "place"):
+                self.grasp_link(spec)
+
+    def grasp_link(self, spec: ActionSpec) -> None:
+        """The object and link of a Pick/Place exist, and the link can carry the object."""
+        world = self.world
+        try:
+            obj = resolve_object(spec, self.config, world)
+            link = resolve_link(spec.link, world)
+        except ConfigError as exc:
+            self.add(exc)
+            return
+        carriable = world.grasp_links.get(link)
+        if spec.kind == "pick" and (carriable is None or obj not in carriable):
+            where = spec.link.source if spec.link is not None else spec.source
+            valid = ", ".join(k for k, v in world.grasp_links.items() if obj in v)
+            self.add(where.error(f"link {link!r} cannot carry {obj!r} (the scene has no "
+                                 f"grasp weld for the pair); valid: {valid or '(none)'}"))
+
+    def control_set(self, ref: FileRef | None, owner: Any) -> ControlSet | None:
+        from tamp_mj.controls import load_control_set
+
+        if ref is None:
+            self.add(owner.error("missing <Cont>: the control file used to plan this action"))
+            return None
+        if ref.path in self.control_sets:
+            return self.control_sets[ref.path]
+        cset = None
+        if self.file_exists(ref, "control file"):
+            try:
+                cset = load_control_set(ref.path, self.world.robot)
+            except PositionedError as exc:
+                self.add(exc)
+        self.control_sets[ref.path] = cset
+        return cset
+
+    def vector(self, controls: Controls | None, cset: ControlSet | None, what: str,
+               owner: Any) -> None:
+        if controls is None:
+            self.add(owner.error(f"missing {what}"))
+            return
+        if cset is None:
+            return
+        n = len(cset.controls)
+        if len(controls.values) != n:
+            self.add(controls.source.error(
+                f"{len(controls.values)} values, but control set {cset.name!r} has {n} controls "
+                f"({', '.join(cset.controls)})"
+            ))
+        bad = [f"{c}={v:g}" for c, v in zip(cset.controls, controls.values, strict=False)
+               if not -_CONTROL_TOLERANCE <= v <= 1 + _CONTROL_TOLERANCE]
+        if bad:
+            self.add(controls.source.error(
+                f"controls must lie in [0, 1]: {', '.join(bad)}"
+            ))
+
+    def controls(self) -> None:
+        for robot in self.config.robots:
+            if robot.control_file is None:
+                continue
+            cset = self.control_set(robot.control_file, robot.source)
+            self.vector(robot.controls, cset, "initial controls", robot.source)
+        for spec in self.config.actions:
+            if spec.kind not in ACTION_KINDS:
+                continue
+            cset = self.control_set(spec.control_file, spec.source)
+            if spec.kind == "move":
+                self.vector(spec.from_controls, cset, "the 'from' <Conf>", spec.source)
+                self.vector(spec.to_controls, cset, "the 'to' <Conf>", spec.source)
+                continue
+            self.vector(spec.region_controls, cset, "<Regioncontrols>", spec.source)
+            for grasp in spec.grasps:
+                self.vector(Controls(grasp.values, grasp.source), cset, "grasp", spec.source)
+            if spec.kind == "place" and not (spec.grasps or spec.pose or spec.pose_region):
+                self.add(spec.source.error(
+                    "a Place needs place configurations (<Graspconf>), a <Pose> or a "
+                    "<Poseregion>"
+                ))
+
+    def run(self) -> list[PositionedError]:
+        self.problems.extend(self.config.problems)
+        self.load_pddl()
+        if self.domain is not None and self.problem is not None:
+            self.pddl_names()
+            self.coverage()
+        if self.world is None:
+            self.load_world()
+        if self.world is not None:
+            self.scene_names()
+            self.controls()
+        return self.problems
+
+
+def _element_hint(name: str, args: Iterable[str]) -> str:
+    args = tuple(args)
+    tag = name.capitalize()
+    if name.lower() == "move" and len(args) == 3:
+        return f'<Move robot="{args[0]}" region_from="{args[1]}" region_to="{args[2]}">'
+    if name.lower() in ("pick", "place") and len(args) == 3:
+        return f'<{tag} robot="{args[0]}" object="{args[1]}" region="{args[2]}">'
+    return f"<{tag} ...> with {len(args)} symbols"
+
+
+def check_config(config: TampConfig, *, world: World | None = None) -> list[PositionedError]:
+    """All problems of ``config`` (empty when valid). ``world`` reuses a loaded scene."""
+    return _Checker(config, world=world).run()
+
+
+def validate_config(config: TampConfig, *, world: World | None = None) -> World:
+    """Raise the first problem of ``config`` as :class:`ConfigError`; else return the
+    scene's world (``world`` itself when given, else the one loaded to check it)."""
+    checker = _Checker(config, world=world)
+    problems = checker.run()
+    if problems:
+        first = problems[0]
+        more = f" (and {len(problems) - 1} more: run tamp-mj check)" if len(problems) > 1 else ""
+        raise ConfigError(first.message + more, path=first.path, line=first.line,
+                          element=first.element)
+    return checker.world
+
+
+def load_config(path: str | Path, *, world: World | None = None) -> TampConfig:
+    """Parse and validate a configuration file; raise the first problem."""
+    from tamp_mj.config.reader import parse_config
+
+    config = parse_config(path)
+    validate_config(config, world=world)
+    return config

@@ -1,0 +1,180 @@
+"""Inverse kinematics for the tool site and grasp poses around cylinders.
+
+:func:`solve_ik` is damped least squares on ``mj_jacSite`` over the planning dimensions of a
+control set (the same dimensions :mod:`tamp_mj.motion` plans in; coupled fingers follow
+their lead joint), on a private ``MjData`` of the world's planning model, so the world's
+own state is never touched. Joint limits are enforced by clamping every step; the first
+attempt starts at ``q_init``, the others at seeded uniform samples within the limits.
+
+Tool frame (site ``gripper_tcp``): z = approach direction, y = closing axis.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from tamp_mj.geometry import Pose, quat_conj, quat_mul
+
+if TYPE_CHECKING:
+    from tamp_mj.controls import ControlSet
+    from tamp_mj.world import World
+
+TOOL_SITE = "gripper_tcp"
+GRIPPER_MAX_OPENING = 0.09  # m, both fingers fully open (2 x 0.045)
+_DAMPING = 0.05
+_MAX_STEP = 0.2  # rad or m per iteration
+_ITERATIONS = 150
+
+
+def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """Rotation vector (world frame) turning ``current`` into ``target`` (quats w x y z)."""
+    dq = quat_mul(target, quat_conj(current))
+    if dq[0] < 0:
+        dq = -dq
+    s = float(np.linalg.norm(dq[1:]))
+    if s < 1e-12:
+        return np.zeros(3)
+    return 2.0 * np.arctan2(s, dq[0]) * dq[1:] / s
+
+
+class _Kinematics:
+    """Forward kinematics and the tool Jacobian on a private MjData."""
+
+    def __init__(self, world: World) -> None:
+        import mujoco
+
+        self._mj = mujoco
+        self.model = world.model
+        self.data = mujoco.MjData(self.model)
+        self.qpos_adr = world.robot.qpos_adr
+        self.dof_adr = self.model.jnt_dofadr[world.robot.joint_ids]
+        self.site = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, TOOL_SITE)
+        self._jacp = np.zeros((3, self.model.nv))
+        self._jacr = np.zeros((3, self.model.nv))
+
+    def tool(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        self.data.qpos[self.qpos_adr] = q
+        self._mj.mj_kinematics(self.model, self.data)
+        self._mj.mj_comPos(self.model, self.data)
+        quat = np.empty(4)
+        self._mj.mju_mat2Quat(quat, self.data.site_xmat[self.site])
+        return self.data.site_xpos[self.site].copy(), quat
+
+    def jacobian(self) -> np.ndarray:
+        """(6, 15) d[pos; rot] / dq at the last configuration passed to :meth:`tool`."""
+        self._mj.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self.site)
+        return np.vstack([self._jacp, self._jacr])[:, self.dof_adr]
+
+
+def solve_ik(
+    world: World,
+    control_set: ControlSet,
+    target: Pose,
+    q_init: np.ndarray,
+    *,
+    seed: int = 0,
+    restarts: int = 8,
+    collision_free: bool = True,
+    position_tol: float = 0.005,
+    orientation_tol: float = 0.05,
+) -> np.ndarray | None:
+    """Configuration (15,) putting the tool site at ``target``, or None when none is found.
+
+    Only the control set's joints move; the rest stay as in ``q_init``. With
+    ``collision_free`` a solution must also pass ``world.is_valid`` (attached objects count).
+    """
+    from tamp_mj.motion import joint_chart
+
+    chart = joint_chart(world, control_set, q_init)
+    kin = _Kinematics(world)
+    rng = np.random.default_rng(seed)
+    x = chart.from_q(q_init)
+    for attempt in range(restarts + 1):
+        if attempt:
+            x = rng.uniform(chart.lower, chart.upper)
+        x = _descend(kin, chart, target, x, position_tol, orientation_tol)
+        if x is None:
+            continue
+        q = chart.to_q(x)
+        if not collision_free or world.is_valid(q):
+            return q
+    return None
+
+
+def _descend(kin, chart, target: Pose, x, position_tol, orientation_tol):
+    """Damped least squares from ``x``; the converged point or None."""
+    x = np.clip(x, chart.lower, chart.upper)
+    for _ in range(_ITERATIONS):
+        pos, quat = kin.tool(chart.to_q(x))
+        err = np.concatenate([target.pos - pos, _rotation_error(target.quat, quat)])
+        if np.linalg.norm(err[:3]) <= position_tol and np.linalg.norm(err[3:]) <= orientation_tol:
+            return x
+        jac = kin.jacobian() @ chart.mix
+        dx = jac.T @ np.linalg.solve(jac @ jac.T + _DAMPING**2 * np.eye(6), err)
+        biggest = float(np.max(np.abs(dx)))
+        if biggest > _MAX_STEP:
+            dx *= _MAX_STEP / biggest
+        x = np.clip(x + dx, chart.lower, chart.upper)
+    return None
+
+
+def cylinder_grasps(
+    object_pose: Pose,
+    radius: float,
+    height: float,
+    *,
+    n_lateral: int = 8,
+    top: bool = True,
+    n_top: int = 4,
+    facing: Sequence[float] | None = None,
+) -> list[Pose]:
+    """Tool-site target poses grasping an upright-ish cylinder at mid-height.
+
+    ``object_pose`` is the cylinder's bottom centre with z along its axis. Lateral grasps
+    approach horizontally toward the axis from ``n_lateral`` directions, closing axis
+    perpendicular to the axis (tool x along the cylinder axis); top grasps approach along
+    -axis with ``n_top`` closing directions over half a turn (the gripper is symmetric).
+    Order: lateral grasps approaching from within 90 degrees of the direction from
+    ``facing`` (the robot base, world xy) to the object, nearest first; then top grasps;
+    then the remaining lateral ones. Without ``facing`` lateral grasps come in angle order.
+    Returns [] when the cylinder is wider than the open gripper.
+    """
+    if 2.0 * radius > GRIPPER_MAX_OPENING:
+        return []
+    rot = object_pose.matrix()
+    u, v, axis = rot[:, 0], rot[:, 1], rot[:, 2]
+    centre = object_pose.transform_point([0.0, 0.0, 0.5 * height])
+    lateral: list[tuple[float, Pose]] = []
+    if facing is not None:
+        toward = centre[:2] - np.asarray(facing, dtype=float)[:2]
+        toward = toward / max(float(np.linalg.norm(toward)), 1e-12)
+    for k in range(n_lateral):
+        theta = 2.0 * np.pi * k / n_lateral
+        approach = -(np.cos(theta) * u + np.sin(theta) * v)
+        closing = np.cross(approach, axis)
+        pose = _tool_pose(centre, approach, closing)
+        score = -float(approach[:2] @ toward) if facing is not None else float(k)
+        lateral.append((score, pose))
+    lateral.sort(key=lambda item: item[0])
+    tops: list[Pose] = []
+    if top:
+        for k in range(n_top):
+            phi = np.pi * k / n_top
+            closing = np.cos(phi) * u + np.sin(phi) * v
+            tops.append(_tool_pose(centre, -axis, closing))
+    if facing is None:
+        return [p for _, p in lateral] + tops
+    front = [p for s, p in lateral if s < 0.0]
+    back = [p for s, p in lateral if s >= 0.0]
+    return front + tops + back
+
+
+def _tool_pose(position: np.ndarray, approach: np.ndarray, closing: np.ndarray) -> Pose:
+    z = approach / np.linalg.norm(approach)
+    y = closing - (closing @ z) * z
+    y = y / np.linalg.norm(y)
+    x = np.cross(y, z)
+    return Pose.from_matrix(position, np.column_stack([x, y, z]))

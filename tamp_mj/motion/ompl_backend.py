@@ -1,0 +1,215 @@
+"""The only module that imports ``ompl``: one planning query in, waypoints out.
+
+It knows nothing about MuJoCo or control sets. Its caller gives the planning space as plain
+arrays (bounds per dimension, which dimensions are wrapped angles) and a validity function
+on planning coordinates; it returns OMPL's waypoints in the same coordinates.
+
+State space: a ``RealVectorStateSpace`` when no dimension wraps; an ``SE2StateSpace`` for
+two bounded dimensions plus one angle (the mobile base: OMPL's informed samplers and
+projections support SE2); otherwise a compound of a real vector and one ``SO2StateSpace``
+per angle. Angles therefore interpolate the short way round, so the base may turn either way.
+
+Determinism: OMPL seeds every RNG it constructs from one process-wide seed generator, and
+``ou.RNG.setSeed`` is meant to be called once before any RNG exists. In ompl 2.0.1 a later
+call still reseeds that generator (OMPL logs an error saying sampling may not be
+deterministic, which we silence). Each query therefore reseeds the generator from its own
+``seed`` and only then creates the space, planner and samplers, so every RNG of the query
+draws the same seed sequence: same seed, same path, in one process or across processes.
+Multi-threaded planners (PRM and PRM* grow the roadmap while another thread checks for a
+solution) depend on thread timing and are not reproducible; neither is any query that ends
+on its time limit.
+
+Leak warnings: nanobind prints "leaked instances" at exit when an OMPL object is still
+referenced from a C++ cycle (e.g. a validity callback that closes over the
+SpaceInformation). The callback here closes over plain Python only, and every OMPL object
+is local to :func:`solve`, so nothing outlives the query.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+ou.setLogLevel(ou.LOG_NONE)
+
+# Planners that stop at their first exact solution when the cost threshold is infinite.
+# Informed planners need a space with an informed sampler (real vector or SE2).
+PLANNER_CLASSES: dict[str, str] = {
+    "RRTConnect": "RRTConnect",
+    "RRT": "RRT",
+    "RRTstar": "RRTstar",
+    "PRM": "PRM",
+    "PRMstar": "PRMstar",
+    "KPIECE1": "KPIECE1",
+    "BKPIECE1": "BKPIECE1",
+    "LBKPIECE1": "LBKPIECE1",
+    "BITstar": "BITstar",
+    "SORRTstar": "SORRTstar",
+    "FMT": "FMT",
+    "BFMT": "BFMT",
+}
+INFORMED_PLANNERS = frozenset({"BITstar", "SORRTstar"})
+
+
+@dataclass(frozen=True, slots=True)
+class BackendResult:
+    status: str                      # "exact" | "approximate" | "timeout" | "no_solution"
+    waypoints: np.ndarray | None     # (K, d) planning coordinates, angles in [-pi, pi]
+    plan_time: float
+
+
+def _seed_ompl(seed: int) -> None:
+    """Reseed OMPL's seed generator (a positive 32-bit value derived from ``seed``)."""
+    ou.RNG.setSeed(int(seed) % 4294967294 + 1)
+
+
+class _Space:
+    """State space for given bounds/wrap flags, with array <-> state conversion."""
+
+    def __init__(self, lower: np.ndarray, upper: np.ndarray, wrapped: np.ndarray) -> None:
+        self.linear = np.flatnonzero(~wrapped)
+        self.angles = np.flatnonzero(wrapped)
+        self.dim = len(wrapped)
+        bounds = ob.RealVectorBounds(max(len(self.linear), 1))
+        for k, i in enumerate(self.linear):
+            bounds.setLow(k, float(lower[i]))
+            bounds.setHigh(k, float(upper[i]))
+        if len(self.angles) == 0:
+            self.kind = "vector"
+            self.space = ob.RealVectorStateSpace(len(self.linear))
+            self.space.setBounds(bounds)
+        elif len(self.angles) == 1 and len(self.linear) == 2:
+            self.kind = "se2"
+            self.space = ob.SE2StateSpace()
+            self.space.setBounds(bounds)
+        else:
+            self.kind = "compound"
+            self.space = ob.CompoundStateSpace()
+            if len(self.linear):
+                vector = ob.RealVectorStateSpace(len(self.linear))
+                vector.setBounds(bounds)
+                self.space.addSubspace(vector, 1.0)
+            for _ in self.angles:
+                self.space.addSubspace(ob.SO2StateSpace(), 1.0)
+            self.space.registerDefaultProjection(ob.SubspaceProjectionEvaluator(self.space, 0))
+
+    def read(self, state: ob.State) -> np.ndarray:
+        x = np.empty(self.dim)
+        if self.kind == "vector":
+            for k, i in enumerate(self.linear):
+                x[i] = state[k]
+        elif self.kind == "se2":
+            x[self.linear[0]] = state.getX()
+            x[self.linear[1]] = state.getY()
+            x[self.angles[0]] = state.getYaw()
+        else:
+            offset = 0
+            if len(self.linear):
+                vector = state[0]
+                for k, i in enumerate(self.linear):
+                    x[i] = vector[k]
+                offset = 1
+            for k, i in enumerate(self.angles):
+                x[i] = state[offset + k].value
+        return x
+
+    def write(self, state: ob.State, x: np.ndarray) -> None:
+        # SO2 states live in [-pi, pi): pi itself is out of bounds for OMPL.
+        wrap = [(float(x[i]) + math.pi) % (2 * math.pi) - math.pi for i in self.angles]
+        if self.kind == "vector":
+            for k, i in enumerate(self.linear):
+                state[k] = float(x[i])
+        elif self.kind == "se2":
+            state.setX(float(x[self.linear[0]]))
+            state.setY(float(x[self.linear[1]]))
+            state.setYaw(wrap[0])
+        else:
+            offset = 0
+            if len(self.linear):
+                vector = state[0]
+                for k, i in enumerate(self.linear):
+                    vector[k] = float(x[i])
+                offset = 1
+            for k in range(len(self.angles)):
+                state[offset + k].value = wrap[k]
+
+
+def _make_planner(name: str, si: ob.SpaceInformation, range_: float | None) -> ob.Planner:
+    planner = getattr(og, PLANNER_CLASSES[name])(si)
+    if range_ is not None and hasattr(planner, "setRange"):
+        planner.setRange(float(range_))
+    return planner
+
+
+def supports(planner: str, wrapped: np.ndarray) -> bool:
+    """Whether the planner can run on the space these wrap flags produce."""
+    n_angles = int(np.count_nonzero(wrapped))
+    n_linear = len(wrapped) - n_angles
+    space_ok = n_angles == 0 or (n_angles == 1 and n_linear == 2)
+    return planner not in INFORMED_PLANNERS or space_ok
+
+
+def solve(
+    *,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    wrapped: np.ndarray,
+    start: np.ndarray,
+    goal: np.ndarray,
+    is_valid: Callable[[np.ndarray], bool],
+    resolution: float,
+    planner: str,
+    time_limit: float,
+    range_: float | None,
+    seed: int,
+) -> BackendResult:
+    """Plan from ``start`` to ``goal``; ``resolution`` is the motion-check step in joint units."""
+    previous_level = ou.getLogLevel()
+    ou.setLogLevel(ou.LOG_NONE)
+    try:
+        _seed_ompl(seed)
+    finally:
+        ou.setLogLevel(previous_level)
+    space = _Space(lower, upper, wrapped)
+    read = space.read
+
+    def checker(state: ob.State) -> bool:
+        return bool(is_valid(read(state)))
+
+    setup = og.SimpleSetup(space.space)
+    setup.setStateValidityChecker(checker)
+    si = setup.getSpaceInformation()
+    si.setStateValidityCheckingResolution(resolution / space.space.getMaximumExtent())
+    start_state = space.space.allocState()
+    goal_state = space.space.allocState()
+    space.write(start_state, start)
+    space.write(goal_state, goal)
+    setup.setStartAndGoalStates(start_state, goal_state)
+    objective = ob.PathLengthOptimizationObjective(si)
+    objective.setCostThreshold(ob.Cost(math.inf))   # stop at the first solution
+    setup.setOptimizationObjective(objective)
+    setup.setPlanner(_make_planner(planner, si, range_))
+    t0 = time.perf_counter()
+    status = setup.solve(float(time_limit))
+    plan_time = time.perf_counter() - t0
+    waypoints = None
+    if setup.haveExactSolutionPath():
+        path = setup.getSolutionPath()
+        waypoints = np.array([read(path.getState(i)) for i in range(path.getStateCount())])
+        kind = "exact"
+        del path
+    elif setup.haveSolutionPath():
+        kind = "approximate"
+    elif str(status) == "Timeout" or plan_time >= time_limit:
+        kind = "timeout"
+    else:
+        kind = "no_solution"
+    del setup, si, objective, start_state, goal_state, space
+    return BackendResult(kind, waypoints, plan_time)

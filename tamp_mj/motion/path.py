@@ -1,0 +1,124 @@
+"""Path post-processing in planning coordinates (plain numpy, no OMPL).
+
+Wrapped dimensions (the base yaw) take the short way round, exactly as OMPL's SO2 space
+interpolates, and returned paths are unwrapped so consecutive rows never jump by 2*pi.
+Segment checks sample every ``step`` in the largest joint difference (Chebyshev), which is
+at least as dense as OMPL's Euclidean resolution of the same value.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+Validity = Callable[[np.ndarray], bool]
+
+
+def difference(a: np.ndarray, b: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
+    """b - a, with wrapped dimensions reduced to [-pi, pi)."""
+    d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
+    d[..., wrapped] = (d[..., wrapped] + np.pi) % (2 * np.pi) - np.pi
+    return d
+
+
+def unwrap(waypoints: np.ndarray, wrapped: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """Rows made continuous from ``start`` (row 0 becomes ``start`` exactly)."""
+    out = np.array(waypoints, dtype=float)
+    out[0] = start
+    for i in range(1, len(out)):
+        out[i] = out[i - 1] + difference(out[i - 1], out[i], wrapped)
+    return out
+
+
+def segment(a: np.ndarray, b: np.ndarray, step: float, wrapped: np.ndarray) -> np.ndarray:
+    """Points from a to b inclusive, no dimension moving more than ``step`` between them."""
+    d = difference(a, b, wrapped)
+    n = max(1, int(np.ceil(float(np.max(np.abs(d), initial=0.0)) / step - 1e-9)))
+    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    return a + t * d
+
+
+def segment_valid(
+    a: np.ndarray, b: np.ndarray, step: float, wrapped: np.ndarray, is_valid: Validity
+) -> bool:
+    """All interior points valid (the end points are the caller's business)."""
+    points = segment(a, b, step, wrapped)[1:-1]
+    # Check from the middle outwards: collisions are found sooner on average.
+    order = np.argsort(np.abs(np.arange(len(points)) - 0.5 * (len(points) - 1)), kind="stable")
+    return all(is_valid(points[i]) for i in order)
+
+
+def interpolate(waypoints: np.ndarray, max_step: float, wrapped: np.ndarray) -> np.ndarray:
+    """Densify so that no dimension moves more than ``max_step`` between consecutive rows."""
+    rows = [waypoints[:1]]
+    for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
+        rows.append(segment(a, b, max_step, wrapped)[1:])
+    return np.concatenate(rows)
+
+
+def length(waypoints: np.ndarray, wrapped: np.ndarray) -> float:
+    """Sum of Euclidean segment lengths in planning coordinates."""
+    if len(waypoints) < 2:
+        return 0.0
+    d = difference(waypoints[:-1], waypoints[1:], wrapped)
+    return float(np.sum(np.linalg.norm(d, axis=1)))
+
+
+def shortcut(
+    waypoints: np.ndarray,
+    step: float,
+    wrapped: np.ndarray,
+    is_valid: Validity,
+    rng: np.random.Generator,
+    *,
+    time_budget: float = 0.05,
+    max_attempts: int = 60,
+) -> np.ndarray:
+    """Random shortcutting: replace the stretch between two points by a straight segment.
+
+    Why our own and not OMPL's PathSimplifier: its time budget applies per round and it
+    draws from OMPL's RNG; this one is bounded by attempts (reproducible) and by a wall
+    clock budget (a safety stop: only a query that hits it can differ between runs).
+    Candidate end points lie anywhere on the path, not just at waypoints.
+    """
+    path = np.array(waypoints, dtype=float)
+    deadline = time.perf_counter() + time_budget
+    # Greedy pass first: drop waypoints whose neighbours see each other.
+    i = 0
+    while i + 2 < len(path) and time.perf_counter() < deadline:
+        if segment_valid(path[i], path[i + 2], step, wrapped, is_valid):
+            path = np.delete(path, i + 1, axis=0)
+        else:
+            i += 1
+    for _ in range(max_attempts):
+        if len(path) < 3 or time.perf_counter() >= deadline:
+            break
+        seg_len = np.linalg.norm(difference(path[:-1], path[1:], wrapped), axis=1)
+        cum = np.concatenate([[0.0], np.cumsum(seg_len)])
+        s0, s1 = np.sort(rng.uniform(0.0, cum[-1], size=2))
+        k0 = int(np.searchsorted(cum, s0, side="right")) - 1
+        k1 = int(np.searchsorted(cum, s1, side="right")) - 1
+        if k1 - k0 < 1:
+            continue
+        p0 = _point_on(path, cum, k0, s0, wrapped)
+        p1 = _point_on(path, cum, k1, s1, wrapped)
+        if segment_valid(p0, p1, step, wrapped, is_valid):
+            path = np.concatenate([path[: k0 + 1], [p0, p1], path[k1 + 1 :]])
+            path = _drop_duplicates(path, wrapped)
+    return path
+
+
+def _point_on(path: np.ndarray, cum: np.ndarray, k: int, s: float, wrapped: np.ndarray):
+    seg = cum[k + 1] - cum[k]
+    t = 0.0 if seg <= 0 else (s - cum[k]) / seg
+    return path[k] + t * difference(path[k], path[k + 1], wrapped)
+
+
+def _drop_duplicates(path: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
+    keep = np.ones(len(path), dtype=bool)
+    d = np.max(np.abs(difference(path[:-1], path[1:], wrapped)), axis=1)
+    keep[1:] = d > 1e-9
+    keep[-1] = True
+    return path[keep]

@@ -1,0 +1,653 @@
+"""The task and motion planning client: Algorithm 1 of the paper, with backtracking.
+
+A task plan comes from the FF planner (:mod:`tamp_mj.task`); each of its ground actions is
+grounded in the element of the TAMP configuration that names it:
+
+* **PICK**: switch to the element's control set; from the region configuration
+  (``Regioncontrols``) plan to the first feasible grasp candidate, in order (feasible =
+  collision free and reachable by a path); attach the object to the link at its current
+  relative pose; plan back to the region configuration carrying it. Candidates are the
+  ``Graspconf`` elements, or, when there are none, inverse-kinematics solutions for the tool
+  site at ``Grasptransf`` transforms of the object pose (``Pose``, else the object's current
+  pose), or at lateral and top grasps of the object's cylinder when no transform is given.
+* **PLACE**: the same with the place candidates (those named like the grasp used at pick
+  first, when any is), or IK at ``Pose`` (object pose times the grasp used at pick), or at
+  seeded samples of ``Poseregion`` (x, y uniform, the region's upright orientation turned
+  by a uniform yaw); the object is detached at the place configuration.
+* **MOVE**: the element's (base) control set, from its ``from`` to its ``to``
+  configuration.
+
+The robot state carries over between actions: every action starts where the previous one
+ended, and a connecting motion (with the action's control set) is inserted when that is
+not the action's start configuration. Configurations given in controls keep the joints the
+control set does not move at their current values.
+
+Backtracking (beyond the paper): when no candidate of an action works, or a path cannot be
+found, the task planner is run again with that ground action forbidden, for at most
+``max_rounds`` task plans; every round starts again from the initial state. The result
+says which action failed in each round and why.
+
+Randomness: motion query ``k`` of a solve uses seed ``seed * 1000 + k``; IK restarts and
+region samples draw from generators seeded with ``(seed, k)``. A seed gives the same result.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from tamp_mj.config import (
+    ActionMatch,
+    ActionSpec,
+    Controls,
+    TampConfig,
+    parse_config,
+    resolve_link,
+    resolve_object,
+    validate_config,
+)
+from tamp_mj.errors import TampError
+from tamp_mj.geometry import Pose, quat_mul, yaw_to_quat
+from tamp_mj.taskfile import Segment, TaskPlan
+
+if TYPE_CHECKING:
+    from tamp_mj.controls import ControlSet
+    from tamp_mj.motion import MotionResult
+    from tamp_mj.task import GroundAction
+    from tamp_mj.world import World
+
+DEFAULT_MAX_ROUNDS = 8
+#: Poseregion samples tried per Place (each solved by IK).
+REGION_SAMPLES = 24
+_SAME_CONFIG = 1e-6
+
+
+class TampStatus(Enum):
+    SOLVED = "solved"
+    TASK_UNSOLVABLE = "task_unsolvable"      # the task planner finds no plan at all
+    GEOMETRY_FAILED = "geometry_failed"      # task plans exist, none could be grounded
+
+
+@dataclass(slots=True)
+class StageTimes:
+    """Seconds per stage of a solve (summed over all rounds)."""
+
+    scene_loading: float = 0.0
+    task_planning: float = 0.0
+    grasp_selection: float = 0.0   # IK, candidate validity checks, region sampling
+    motion_planning: float = 0.0   # plan_motion's plan_time (checks + planner)
+    simplification: float = 0.0    # plan_motion's simplify_time
+    total: float = 0.0
+
+    def to_dict(self) -> dict[str, float]:
+        return {k: round(getattr(self, k), 6) for k in self.__slots__}  # type: ignore[attr-defined]
+
+
+@dataclass(slots=True)
+class CandidateReport:
+    name: str
+    source: str           # "config", "ik-transform", "ik-cylinder", "ik-pose", "ik-region"
+    outcome: str          # "chosen" or why it was rejected
+
+    def to_dict(self) -> dict[str, str]:
+        return {"name": self.name, "source": self.source, "outcome": self.outcome}
+
+
+@dataclass(slots=True)
+class MotionReport:
+    purpose: str          # "connect", "approach", "retreat", "move"
+    status: str
+    planner: str
+    rows: int
+    checks: int
+    plan_time: float
+    simplify_time: float
+    message: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "purpose": self.purpose, "status": self.status, "planner": self.planner,
+            "rows": self.rows, "checks": self.checks, "plan_time": round(self.plan_time, 6),
+            "simplify_time": round(self.simplify_time, 6), "message": self.message,
+        }
+
+
+@dataclass(slots=True)
+class ActionReport:
+    """How one ground action was grounded (or why it could not be)."""
+
+    action: str
+    kind: str
+    element_line: int | None
+    ok: bool = False
+    reason: str = ""
+    chosen: str | None = None
+    candidates: list[CandidateReport] = field(default_factory=list)
+    motions: list[MotionReport] = field(default_factory=list)
+    grasp_time: float = 0.0
+    object_pose: list[float] | None = None   # where a Place left the object (x y z qx qy qz qw)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "action": self.action, "kind": self.kind, "element_line": self.element_line,
+            "ok": self.ok, "reason": self.reason, "chosen": self.chosen,
+            "candidates": [c.to_dict() for c in self.candidates],
+            "motions": [m.to_dict() for m in self.motions],
+            "times": {
+                "grasp_selection": round(self.grasp_time, 6),
+                "motion_planning": round(sum(m.plan_time for m in self.motions), 6),
+                "simplification": round(sum(m.simplify_time for m in self.motions), 6),
+            },
+            "checks": sum(m.checks for m in self.motions),
+            "object_pose": self.object_pose,
+        }
+
+
+@dataclass(slots=True)
+class RoundReport:
+    """One task plan and the action where its grounding stopped (None: it all worked)."""
+
+    plan: list[str]
+    failed_action: str | None
+    reason: str
+    actions: list[ActionReport]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "plan": self.plan, "failed_action": self.failed_action, "reason": self.reason,
+            "actions": [a.to_dict() for a in self.actions],
+        }
+
+
+@dataclass(slots=True)
+class TampResult:
+    """Outcome of :func:`solve`. ``plan``/``segments``/``task_plan`` are set when solved."""
+
+    status: TampStatus
+    reason: str
+    plan: list[GroundAction] | None
+    segments: list[Segment]
+    task_plan: TaskPlan | None
+    times: StageTimes
+    rounds: list[RoundReport]
+    seed: int
+    planner: str
+    final_objects: dict[str, Pose] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.status is TampStatus.SOLVED
+
+    @property
+    def actions(self) -> list[ActionReport]:
+        """Per-action reports of the last round (the successful one when solved)."""
+        return self.rounds[-1].actions if self.rounds else []
+
+    def plan_text(self) -> str:
+        """The task plan in IPC format (one action per line, then the cost)."""
+        steps = self.plan or []
+        return "".join(f"{a}\n" for a in steps) + f"; cost = {len(steps)} (unit cost)\n"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "status": self.status.value,
+            "reason": self.reason,
+            "seed": self.seed,
+            "planner": self.planner,
+            "plan": [str(a) for a in self.plan] if self.plan else None,
+            "times": self.times.to_dict(),
+            "segments": [
+                {"kind": s.kind, "rows": len(s.path), "object": s.object, "link": s.link,
+                 "action": s.action}
+                for s in self.segments
+            ],
+            "actions": [a.to_dict() for a in self.actions],
+            "rounds": [r.to_dict() for r in self.rounds],
+            "final_objects": {n: p.to_xyz_xyzw() for n, p in self.final_objects.items()},
+        }
+
+
+class GroundingFailure(TampError):
+    """An action could not be grounded (internal to the client: triggers backtracking)."""
+
+
+@dataclass(slots=True)
+class _Piece:
+    kind: str
+    path: np.ndarray
+    object: str | None
+    link: str | None
+    action: str
+
+
+@dataclass(slots=True)
+class _Held:
+    obj: str
+    link: str
+    grasp: str
+    relative: Pose  # object in the link frame
+
+
+class _Client:
+    """Grounds task plans in one world; owns the world's state while solving."""
+
+    def __init__(self, config: TampConfig, world: World, *, seed: int, planner: str,
+                 time_limit: float, times: StageTimes) -> None:
+        self.config = config
+        self.world = world
+        self.seed = seed
+        self.planner = planner
+        self.time_limit = time_limit
+        self.times = times
+        self.control_sets: dict[Path, ControlSet] = {}
+        self.queries = 0
+        self.scene_poses = {name: world.object_pose(name) for name in world.objects}
+        self.q_home = np.asarray(world.config(), dtype=float).copy()
+
+    # ---- state ----------------------------------------------------------------------------
+
+    def control_set(self, spec_or_ref: Any) -> ControlSet:
+        from tamp_mj.controls import load_control_set
+
+        ref = spec_or_ref
+        if ref is None:
+            raise TampError("an action has no <Cont> control file")
+        if ref.path not in self.control_sets:
+            self.control_sets[ref.path] = load_control_set(ref.path, self.world.robot)
+        return self.control_sets[ref.path]
+
+    def reset(self) -> np.ndarray:
+        """Initial state of the configuration: objects placed, nothing held; returns q0."""
+        world = self.world
+        for obj in list(world.attached):
+            world.detach(obj)
+        for name, pose in self.scene_poses.items():
+            world.set_object_pose(name, pose)
+        for obj in self.config.objects:
+            world.set_object_pose(obj.body, obj.pose)
+        q = self.q_home.copy()
+        for robot in self.config.robots:
+            # as in Kautham, the joints the control file does not move sit at its offsets
+            if robot.control_file is not None:
+                q = self.control_set(robot.control_file).to_config(
+                    np.asarray(robot.controls.values)
+                )
+        world.set_config(q)
+        return q
+
+    def initial_objects(self) -> dict[str, Pose]:
+        poses = dict(self.scene_poses)
+        for obj in self.config.objects:
+            poses[obj.body] = obj.pose
+        return poses
+
+    def next_seed(self) -> int:
+        self.queries += 1
+        return self.seed * 1000 + self.queries
+
+    # ---- motions --------------------------------------------------------------------------
+
+    def motion(self, cset: ControlSet, start: np.ndarray, goal: np.ndarray, purpose: str,
+               report: ActionReport) -> MotionResult:
+        from tamp_mj.motion import plan_motion
+
+        result = plan_motion(self.world, cset, start, goal, planner=self.planner,
+                             time_limit=self.time_limit, seed=self.next_seed())
+        self.times.motion_planning += result.plan_time
+        self.times.simplification += result.simplify_time
+        report.motions.append(MotionReport(
+            purpose, result.status.value, result.planner,
+            0 if result.path is None else len(result.path), result.checks, result.plan_time,
+            result.simplify_time, result.message,
+        ))
+        return result
+
+    def connect(self, cset: ControlSet, q: np.ndarray, start: np.ndarray, pieces: list[_Piece],
+                report: ActionReport, held: _Held | None) -> np.ndarray:
+        """Move from the current ``q`` to the action's ``start`` when they differ."""
+        if np.max(np.abs(q - start)) <= _SAME_CONFIG:
+            return start
+        result = self.motion(cset, q, start, "connect", report)
+        if not result.ok:
+            raise GroundingFailure(f"cannot reach the action's start configuration: "
+                                   f"{result.status.value} ({result.message})")
+        self.add(pieces, result.path, held, report.action)
+        return start
+
+    @staticmethod
+    def add(pieces: list[_Piece], path: np.ndarray | None, held: _Held | None,
+            action: str) -> None:
+        assert path is not None
+        if held is None:
+            pieces.append(_Piece("transit", path, None, None, action))
+        else:
+            pieces.append(_Piece("transfer", path, held.obj, held.link, action))
+
+    def config_of(self, cset: ControlSet, controls: Controls | tuple[float, ...],
+                  q_ref: np.ndarray) -> np.ndarray:
+        values = controls.values if isinstance(controls, Controls) else controls
+        return np.asarray(cset.to_config(np.asarray(values, dtype=float), q_ref), dtype=float)
+
+    # ---- candidates -----------------------------------------------------------------------
+
+    def ik(self, cset: ControlSet, target: Pose, q_init: np.ndarray) -> np.ndarray | None:
+        from tamp_mj.ik import solve_ik
+
+        return solve_ik(self.world, cset, target, q_init, seed=self.next_seed(),
+                        collision_free=True)
+
+    def link_to_tool(self, link: str, q: np.ndarray) -> Pose:
+        return self.world.link_pose(link, q).inverse() * self.world.tool_pose(q)
+
+    def pick_candidates(self, spec: ActionSpec, cset: ControlSet, obj: str,
+                        q_region: np.ndarray) -> Iterator[tuple[str, str, np.ndarray | None]]:
+        """(name, source, configuration or None when IK found nothing), lazily, in order."""
+        for grasp in spec.grasps:
+            yield grasp.name, "config", self.config_of(cset, grasp.values, q_region)
+        if spec.grasps:
+            return
+        obj_pose = spec.pose.pose if spec.pose is not None else self.world.object_pose(obj)
+        if spec.grasp_transforms:
+            for gt in spec.grasp_transforms:
+                yield gt.name, "ik-transform", self.ik(cset, obj_pose * gt.transform, q_region)
+            return
+        axis_pose, radius, height = object_cylinder(self.world, obj, obj_pose)
+        from tamp_mj.ik import cylinder_grasps
+
+        base_xy = q_region[:2]
+        for i, target in enumerate(cylinder_grasps(axis_pose, radius, height, facing=base_xy)):
+            yield f"cylinder{i}", "ik-cylinder", self.ik(cset, target, q_region)
+
+    def place_candidates(self, spec: ActionSpec, cset: ControlSet, held: _Held,
+                         q_region: np.ndarray) -> Iterator[tuple[str, str, np.ndarray | None]]:
+        same = [g for g in spec.grasps if g.name == held.grasp]
+        for grasp in same or spec.grasps:
+            yield grasp.name, "config", self.config_of(cset, grasp.values, q_region)
+        if spec.grasps:
+            return
+        tool_in_object = held.relative.inverse() * self.link_to_tool(held.link, q_region)
+        if spec.pose is not None:
+            yield "pose", "ik-pose", self.ik(cset, spec.pose.pose * tool_in_object, q_region)
+        region = spec.pose_region
+        if region is None:
+            return
+        rng = np.random.default_rng([self.seed, self.next_seed()])
+        upright = np.asarray(region.quat)
+        for i in range(REGION_SAMPLES):
+            x = rng.uniform(region.xmin, region.xmax)
+            y = rng.uniform(region.ymin, region.ymax)
+            yaw = rng.uniform(-np.pi, np.pi)
+            pose = Pose([x, y, region.z], quat_mul(yaw_to_quat(yaw), upright))
+            yield f"region{i}", "ik-region", self.ik(cset, pose * tool_in_object, q_region)
+
+    def first_feasible(self, candidates: Iterator[tuple[str, str, np.ndarray | None]],
+                       report: ActionReport) -> Iterator[tuple[str, np.ndarray]]:
+        """Collision-free candidates, timing the selection work (IK, checks)."""
+        while True:
+            t0 = time.perf_counter()
+            try:
+                name, source, q = next(candidates)
+            except StopIteration:
+                self.add_grasp_time(report, t0)
+                return
+            entry = CandidateReport(name, source, "")
+            report.candidates.append(entry)
+            if q is None:
+                entry.outcome = "no collision-free IK solution"
+            elif not self.world.is_valid(q):
+                pairs = self.world.collisions(q)
+                entry.outcome = "in collision: " + ", ".join(f"{a}/{b}" for a, b in pairs)
+            self.add_grasp_time(report, t0)
+            if entry.outcome:
+                continue
+            entry.outcome = "chosen"
+            assert q is not None
+            yield name, q
+
+    def add_grasp_time(self, report: ActionReport, t0: float) -> None:
+        dt = time.perf_counter() - t0
+        report.grasp_time += dt
+        self.times.grasp_selection += dt
+
+    # ---- actions --------------------------------------------------------------------------
+
+    def pick(self, match: ActionMatch, q: np.ndarray, held: _Held | None,
+             pieces: list[_Piece], report: ActionReport) -> tuple[np.ndarray, _Held | None]:
+        spec = match.spec
+        if held is not None:
+            raise GroundingFailure(f"the robot already holds {held.obj}")
+        if spec.region_controls is None:
+            raise GroundingFailure("the Pick has no <Regioncontrols>")
+        cset = self.control_set(spec.control_file)
+        obj = resolve_object(spec, self.config, self.world)
+        link = resolve_link(spec.link, self.world)
+        q_region = self.config_of(cset, spec.region_controls, q)
+        q = self.connect(cset, q, q_region, pieces, report, None)
+        for name, q_grasp in self.first_feasible(
+            self.pick_candidates(spec, cset, obj, q_region), report
+        ):
+            approach = self.motion(cset, q_region, q_grasp, "approach", report)
+            if not approach.ok:
+                report.candidates[-1].outcome = f"no path: {approach.status.value}"
+                continue
+            self.world.set_config(q_grasp)
+            relative = self.world.attach(obj, link)
+            grasped = _Held(obj, link, name, relative)
+            retreat = self.motion(cset, q_grasp, q_region, "retreat", report)
+            if not retreat.ok:
+                self.world.detach(obj)
+                report.candidates[-1].outcome = f"no retreat path: {retreat.status.value}"
+                continue
+            self.add(pieces, approach.path, None, report.action)
+            self.add(pieces, retreat.path, grasped, report.action)
+            report.chosen = name
+            return q_region, grasped
+        raise GroundingFailure(_no_candidate(report, "grasp"))
+
+    def place(self, match: ActionMatch, q: np.ndarray, held: _Held | None,
+              pieces: list[_Piece], report: ActionReport) -> tuple[np.ndarray, _Held | None]:
+        spec = match.spec
+        obj = resolve_object(spec, self.config, self.world)
+        if held is None or held.obj != obj:
+            raise GroundingFailure(f"the robot does not hold {obj}")
+        if spec.region_controls is None:
+            raise GroundingFailure("the Place has no <Regioncontrols>")
+        cset = self.control_set(spec.control_file)
+        q_region = self.config_of(cset, spec.region_controls, q)
+        q = self.connect(cset, q, q_region, pieces, report, held)
+        for name, q_place in self.first_feasible(
+            self.place_candidates(spec, cset, held, q_region), report
+        ):
+            approach = self.motion(cset, q_region, q_place, "approach", report)
+            if not approach.ok:
+                report.candidates[-1].outcome = f"no path: {approach.status.value}"
+                continue
+            self.world.set_config(q_place)
+            self.world.detach(obj)
+            retreat = self.motion(cset, q_place, q_region, "retreat", report)
+            if not retreat.ok:
+                self.world.attach(obj, held.link)
+                report.candidates[-1].outcome = f"no retreat path: {retreat.status.value}"
+                continue
+            self.add(pieces, approach.path, held, report.action)
+            self.add(pieces, retreat.path, None, report.action)
+            report.chosen = name
+            report.object_pose = self.world.object_pose(obj).to_xyz_xyzw()
+            return q_region, None
+        raise GroundingFailure(_no_candidate(report, "place configuration"))
+
+    def move(self, match: ActionMatch, q: np.ndarray, held: _Held | None,
+             pieces: list[_Piece], report: ActionReport) -> tuple[np.ndarray, _Held | None]:
+        if match.from_controls is None or match.to_controls is None:
+            raise GroundingFailure("the Move needs two configurations")
+        cset = self.control_set(match.spec.control_file)
+        q_from = self.config_of(cset, match.from_controls, q)
+        q_to = self.config_of(cset, match.to_controls, q)
+        q = self.connect(cset, q, q_from, pieces, report, held)
+        result = self.motion(cset, q_from, q_to, "move", report)
+        if not result.ok:
+            raise GroundingFailure(f"no base path: {result.status.value} ({result.message})")
+        self.add(pieces, result.path, held, report.action)
+        report.chosen = "to" if not match.reversed else "to (Move used in reverse)"
+        return q_to, held
+
+    def ground(self, plan: list[GroundAction]) -> tuple[list[_Piece], RoundReport]:
+        """Ground a whole task plan from the initial state."""
+        q = self.reset()
+        self.world.set_config(q)
+        held: _Held | None = None
+        pieces: list[_Piece] = []
+        reports: list[ActionReport] = []
+        handlers = {"pick": self.pick, "place": self.place, "move": self.move}
+        for action in plan:
+            match = self.config.find_action(action.name, action.args)
+            label = str(action)
+            report = ActionReport(label, action.name.lower(),
+                                  match.spec.source.line if match else None)
+            reports.append(report)
+            try:
+                if match is None:
+                    raise GroundingFailure("no element of the configuration grounds it")
+                handler = handlers.get(match.spec.kind)
+                if handler is None:
+                    raise GroundingFailure(f"no grounding for {match.spec.kind!r} actions")
+                q, held = handler(match, q, held, pieces, report)
+                self.world.set_config(q)
+            except GroundingFailure as exc:
+                report.reason = str(exc)
+                return pieces, RoundReport([str(a) for a in plan], label, report.reason,
+                                           reports)
+            report.ok = True
+        return pieces, RoundReport([str(a) for a in plan], None, "", reports)
+
+
+def object_cylinder(world: World, obj: str, obj_pose: Pose) -> tuple[Pose, float, float]:
+    """(bottom-centre pose with z on the axis, radius, height) of the object's graspable
+    cylinder: the tallest cylinder geom of its body that fits the open gripper."""
+    import mujoco
+
+    from tamp_mj.ik import GRIPPER_MAX_OPENING
+
+    model = world.physics_model  # collision bits as authored (the planning copy's change)
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, obj)
+    best: tuple[float, int] | None = None
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] != body or model.geom_type[g] != mujoco.mjtGeom.mjGEOM_CYLINDER:
+            continue
+        if not (model.geom_contype[g] or model.geom_conaffinity[g]):
+            continue  # visual only
+        radius, half = float(model.geom_size[g][0]), float(model.geom_size[g][1])
+        if 2 * radius <= GRIPPER_MAX_OPENING and (best is None or half > best[0]):
+            best = (half, g)
+    if best is None:
+        raise GroundingFailure(f"{obj} has no cylinder that fits the gripper to grasp by IK; "
+                               "give <Graspconf> or <Grasptransf> candidates")
+    half, g = best
+    local = Pose(model.geom_pos[g], model.geom_quat[g]) * Pose([0.0, 0.0, -half], [1, 0, 0, 0])
+    return obj_pose * local, float(model.geom_size[g][0]), 2 * half
+
+
+def _no_candidate(report: ActionReport, what: str) -> str:
+    if not report.candidates:
+        return f"no {what} candidates"
+    tried = "; ".join(f"{c.name}: {c.outcome}" for c in report.candidates)
+    return f"no feasible {what} ({tried})"
+
+
+def _segments(pieces: list[_Piece]) -> list[Segment]:
+    """Task-file segments: one Transfer per carried stretch (Kautham's MOVE extends the
+    open Transfer), transits merged within an action."""
+    merged: list[_Piece] = []
+    for piece in pieces:
+        last = merged[-1] if merged else None
+        joinable = last is not None and last.kind == piece.kind and (
+            (piece.kind == "transfer" and (last.object, last.link) == (piece.object, piece.link))
+            or last.action == piece.action
+        )
+        if last is not None and joinable:
+            last.path = np.vstack([last.path, piece.path[1:]])
+            if piece.action not in last.action:
+                last.action = f"{last.action} {piece.action}"
+        else:
+            merged.append(_Piece(piece.kind, piece.path, piece.object, piece.link, piece.action))
+    return [Segment(p.kind, p.path, p.object, p.link, p.action) for p in merged]  # type: ignore[arg-type]
+
+
+def solve(
+    config: TampConfig | str | Path,
+    *,
+    world: World | None = None,
+    seed: int = 0,
+    planner: str = "RRTConnect",
+    time_limit: float = 5.0,
+    max_rounds: int = DEFAULT_MAX_ROUNDS,
+) -> TampResult:
+    """Solve a TAMP configuration: task plan, then ground every action (Algorithm 1).
+
+    ``time_limit`` bounds each motion query and the task planner. A configuration given as
+    a path is parsed and validated first (:class:`ConfigError` on the first problem).
+    ``world`` reuses a loaded scene (its state is changed).
+    """
+    from tamp_mj.motion import resolve_planner
+    from tamp_mj.task import PlanStatus, parse_domain, parse_problem, plan
+
+    t_start = time.perf_counter()
+    times = StageTimes()
+    planner = resolve_planner(planner)
+    if not isinstance(config, TampConfig):
+        config = parse_config(config)
+    t0 = time.perf_counter()
+    loaded = validate_config(config, world=world)  # loads the scene when world is None
+    if world is None:
+        times.scene_loading = time.perf_counter() - t0
+        world = loaded
+    assert config.domain is not None and config.problem is not None
+    domain = parse_domain(config.domain.path)
+    problem = parse_problem(config.problem.path, domain)
+    client = _Client(config, world, seed=seed, planner=planner, time_limit=time_limit,
+                     times=times)
+    forbidden: set[tuple[str, ...]] = set()
+    rounds: list[RoundReport] = []
+
+    def finish(status: TampStatus, reason: str, plan_: list[GroundAction] | None,
+               segments: list[Segment], task_plan: TaskPlan | None) -> TampResult:
+        times.total = time.perf_counter() - t_start
+        finals = {name: world.object_pose(name) for name in world.objects}
+        return TampResult(status, reason, plan_, segments, task_plan, times, rounds, seed,
+                          planner, finals)
+
+    for _ in range(max_rounds):
+        t0 = time.perf_counter()
+        result = plan(domain, problem, time_limit=time_limit, forbidden=frozenset(forbidden))
+        times.task_planning += time.perf_counter() - t0
+        if result.status is not PlanStatus.SOLVED or result.plan is None:
+            if not rounds:
+                return finish(TampStatus.TASK_UNSOLVABLE,
+                              f"the task planner finds no plan: {result.reason}", None, [], None)
+            return finish(TampStatus.GEOMETRY_FAILED,
+                          _failure_summary(rounds, f"no other task plan ({result.reason})"),
+                          None, [], None)
+        pieces, report = client.ground(result.plan)
+        rounds.append(report)
+        if report.failed_action is None:
+            segments = _segments(pieces)
+            task_plan = TaskPlan(config.scene.path if config.scene else Path(),
+                                 client.initial_objects(), segments)
+            return finish(TampStatus.SOLVED, "", list(result.plan), segments, task_plan)
+        failed = next(a for a in result.plan if str(a) == report.failed_action)
+        forbidden.add(failed.key)
+    return finish(TampStatus.GEOMETRY_FAILED,
+                  _failure_summary(rounds, f"gave up after {max_rounds} task plans"),
+                  None, [], None)
+
+
+def _failure_summary(rounds: list[RoundReport], ending: str) -> str:
+    parts = [f"task plan {i + 1}: {r.failed_action} failed: {r.reason}"
+             for i, r in enumerate(rounds)]
+    return "; ".join([*parts, ending])

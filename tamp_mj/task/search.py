@@ -1,0 +1,137 @@
+"""FF's search: enforced hill-climbing with helpful actions, then complete best-first search.
+
+EHC (Hoffmann & Nebel 2001, sec. 4) commits to the first state, found breadth-first from
+the current one through helpful actions only, whose h_FF is strictly better.  It is fast
+but incomplete (helpful actions prune, and it never undoes a step), so when a
+breadth-first plateau search runs dry, FF starts over with a complete weighted-A* search
+(f = g + w·h, all applicable actions, duplicate detection), and so do we.
+"""
+
+from __future__ import annotations
+
+import heapq
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from tamp_mj.errors import TampError
+from tamp_mj.task.heuristics import INF, Evaluation
+from tamp_mj.task.task import Task
+
+State = frozenset[int]
+
+
+class TimeLimitReached(TampError):
+    """The search ran out of its time budget (turned into PlanStatus.TIME_LIMIT)."""
+
+
+@dataclass(slots=True)
+class SearchStats:
+    expanded: int = 0
+    evaluated: int = 0
+    generated: int = 0
+    ehc_failed: bool = False
+    fallback_used: bool = False
+
+
+class Deadline:
+    """Wall-clock budget; ``check()`` raises TimeLimitReached once it is spent."""
+
+    def __init__(self, seconds: float | None) -> None:
+        self.end = None if seconds is None else time.perf_counter() + seconds
+
+    def check(self) -> None:
+        if self.end is not None and time.perf_counter() > self.end:
+            raise TimeLimitReached("time limit reached")
+
+
+def _path(parent: dict[State, tuple[State, int] | None], s: State) -> list[int]:
+    ops: list[int] = []
+    link = parent[s]
+    while link is not None:
+        s, o = link
+        ops.append(o)
+        link = parent[s]
+    ops.reverse()
+    return ops
+
+
+def enforced_hill_climbing(task: Task, evaluate: Callable[[State], Evaluation],
+                           deadline: Deadline, stats: SearchStats) -> list[int] | None:
+    """FF's EHC; None when a plateau search through helpful actions finds no better state."""
+    delete, add = task.delete, task.add
+    cache: dict[State, tuple[int, list[int]]] = {}
+    s = task.init
+    h, helpful, _ = evaluate(s)
+    stats.evaluated += 1
+    plan: list[int] = []
+    while h:
+        if h >= INF:
+            return None
+        parent: dict[State, tuple[State, int] | None] = {s: None}
+        queue: deque[tuple[State, list[int]]] = deque([(s, helpful)])
+        better: State | None = None
+        while queue and better is None:
+            cur, cur_helpful = queue.popleft()
+            stats.expanded += 1
+            for o in cur_helpful:
+                nxt = (cur - delete[o]) | add[o]
+                if nxt in parent:
+                    continue
+                parent[nxt] = (cur, o)
+                stats.generated += 1
+                hit = cache.get(nxt)
+                if hit is None:
+                    deadline.check()
+                    hn, hh, _ = evaluate(nxt)
+                    stats.evaluated += 1
+                    hit = cache[nxt] = (hn, hh)
+                hn, hh = hit
+                if hn < h:
+                    better, h, helpful = nxt, hn, hh
+                    break
+                if hn < INF:
+                    queue.append((nxt, hh))
+        if better is None:
+            return None
+        plan += _path(parent, better)
+        s = better
+    return plan
+
+
+def best_first(task: Task, evaluate: Callable[[State], Evaluation], deadline: Deadline,
+               stats: SearchStats, weight: float = 5.0) -> list[int] | None:
+    """Weighted A* (f = g + weight·h) with duplicate detection; None when exhausted."""
+    delete, add = task.delete, task.add
+    h, _, applicable = evaluate(task.init)
+    stats.evaluated += 1
+    if h >= INF:
+        return None
+    if not h:
+        return []
+    parent: dict[State, tuple[State, int] | None] = {task.init: None}
+    succ: dict[State, list[int]] = {task.init: applicable}
+    tie = 0
+    heap: list[tuple[float, int, int, int, State]] = [(weight * h, h, tie, 0, task.init)]
+    while heap:
+        _, _, _, g, s = heapq.heappop(heap)
+        stats.expanded += 1
+        ng = g + 1
+        for o in succ.pop(s):
+            nxt = (s - delete[o]) | add[o]
+            if nxt in parent:
+                continue
+            parent[nxt] = (s, o)
+            stats.generated += 1
+            deadline.check()
+            hn, _, app = evaluate(nxt)
+            stats.evaluated += 1
+            if hn >= INF:
+                continue
+            if not hn:
+                return _path(parent, nxt)
+            succ[nxt] = app
+            tie += 1
+            heapq.heappush(heap, (ng + weight * hn, hn, tie, ng, nxt))
+    return None

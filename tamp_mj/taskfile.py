@@ -1,0 +1,220 @@
+"""Task files: the TAMP client's output and the simulator's input (Kautham ``<Task>`` format).
+
+Layout (kautham_formats.md §c, with names instead of Kautham's integer indices)::
+
+    <?xml version="1.0"?>
+    <Task name="SCENE.xml">
+      <Initialstate>
+        <Object object="cokecan_2">x y z qx qy qz qw</Object> ...
+      </Initialstate>
+      <Transit action="(move tiago countera counterb)"> <Conf>row</Conf> ... </Transit>
+      <Transfer object="cokecan_2" robot="tiago" link="arm_7_link" action="..."> ... </Transfer>
+    </Task>
+
+Every ``<Conf>`` row holds 19 numbers: the base pose ``x y z qx qy qz qw`` (world frame,
+z = 0, a pure yaw quaternion, scalar last), then the 12 non-base joints in
+``ROBOT_JOINTS`` order (q indices 3..14)::
+
+    torso_lift_joint arm_1_joint arm_2_joint arm_3_joint arm_4_joint arm_5_joint
+    arm_6_joint arm_7_joint gripper_left_finger_joint gripper_right_finger_joint
+    head_1_joint head_2_joint
+
+Numbers are written with ``repr`` (shortest exact form), so a round trip reproduces every
+value bit for bit except the yaw, which passes through a quaternion (error ~1e-16 rad).
+The reader unwraps yaw along the file so a path crossing +-pi stays continuous (the
+simulator drives the yaw hinge directly and must not spin a full turn).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from lxml import etree
+
+from tamp_mj.errors import ConfigError
+from tamp_mj.geometry import Pose, quat_to_yaw, yaw_to_quat
+
+#: Configuration length: base x, y, yaw + the 12 non-base joints of ``ROBOT_JOINTS``.
+CONFIG_SIZE = 15
+#: Numbers per ``<Conf>`` row: base x y z qx qy qz qw + 12 joints.
+ROW_SIZE = 7 + CONFIG_SIZE - 3
+_TILT_TOLERANCE = 1e-6  # a base quaternion must be a rotation about z
+
+SegmentKind = Literal["transit", "transfer"]
+_TAGS: dict[str, SegmentKind] = {"Transit": "transit", "Transfer": "transfer"}
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Segment:
+    """One block of a task file: a path, holding ``object`` on ``link`` when a transfer."""
+
+    kind: SegmentKind
+    path: np.ndarray  # (N, 15) configurations in ROBOT_JOINTS order
+    object: str | None = None
+    link: str | None = None
+    action: str = ""
+
+    def __post_init__(self) -> None:
+        path = np.array(self.path, dtype=float)
+        if path.ndim != 2 or path.shape[1] != CONFIG_SIZE or len(path) == 0:
+            raise ConfigError(f"segment path must be (N>=1, {CONFIG_SIZE}), got {path.shape}")
+        if self.kind not in ("transit", "transfer"):
+            raise ConfigError(f"segment kind must be transit or transfer, got {self.kind!r}")
+        if self.kind == "transfer" and not (self.object and self.link):
+            raise ConfigError("a transfer segment needs an object and a link")
+        path.flags.writeable = False
+        object.__setattr__(self, "path", path)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class TaskPlan:
+    """A solved plan: scene, where the objects start, and the robot's segments in order."""
+
+    scene: Path
+    initial_objects: Mapping[str, Pose]
+    segments: list[Segment] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "scene", Path(self.scene))
+        object.__setattr__(self, "initial_objects", dict(self.initial_objects))
+
+
+def _num(value: float) -> str:
+    return repr(float(value))
+
+
+def _row_text(q: np.ndarray) -> str:
+    """Configuration (15,) -> Conf row (19 numbers)."""
+    qx_, qy_, qz_, qw_ = (yaw_to_quat(float(q[2])))[[1, 2, 3, 0]]
+    values = [q[0], q[1], 0.0, qx_, qy_, qz_, qw_, *q[3:]]
+    return " ".join(_num(v) for v in values)
+
+
+def write_taskfile(plan: TaskPlan, path: str | Path) -> None:
+    """Write ``plan`` in the Kautham task format (see the module docstring)."""
+    root = etree.Element("Task", name=str(plan.scene))
+    init = etree.SubElement(root, "Initialstate")
+    for name, pose in plan.initial_objects.items():
+        obj = etree.SubElement(init, "Object", object=name)
+        obj.text = " ".join(_num(v) for v in pose.to_xyz_xyzw())
+    for seg in plan.segments:
+        if seg.kind == "transfer":
+            attrs = {"object": str(seg.object), "robot": "tiago", "link": str(seg.link)}
+            block = etree.SubElement(root, "Transfer", attrs)
+        else:
+            block = etree.SubElement(root, "Transit")
+        if seg.action:
+            block.set("action", seg.action)
+        for q in seg.path:
+            etree.SubElement(block, "Conf").text = _row_text(q)
+    Path(path).write_bytes(etree.tostring(root, pretty_print=True, xml_declaration=True))
+
+
+class _Reader:
+    """Parses one task file; every error names the file and the line."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.prev_yaw: float | None = None
+
+    def error(self, message: str, elem: etree._Element | None = None) -> ConfigError:
+        line = elem.sourceline if elem is not None else None
+        tag = elem.tag if elem is not None and isinstance(elem.tag, str) else None
+        return ConfigError(message, path=self.path, line=line, element=tag)
+
+    def numbers(self, elem: etree._Element, count: int) -> np.ndarray:
+        parts = (elem.text or "").split()
+        if len(parts) != count:
+            raise self.error(f"expected {count} numbers, found {len(parts)}", elem)
+        try:
+            values = np.array([float(p) for p in parts])
+        except ValueError as exc:
+            raise self.error(f"not a number: {exc}", elem) from None
+        if not np.all(np.isfinite(values)):
+            raise self.error("numbers must be finite", elem)
+        return values
+
+    def config(self, elem: etree._Element) -> np.ndarray:
+        row = self.numbers(elem, ROW_SIZE)
+        quat_wxyz = row[[6, 3, 4, 5]]
+        norm = float(np.linalg.norm(quat_wxyz))
+        if abs(norm - 1.0) > 1e-3:
+            raise self.error(f"base quaternion is not unit (norm {norm:.6g})", elem)
+        quat_wxyz = quat_wxyz / norm
+        if abs(quat_wxyz[1]) > _TILT_TOLERANCE or abs(quat_wxyz[2]) > _TILT_TOLERANCE:
+            raise self.error("base quaternion must be a rotation about z (qx = qy = 0)", elem)
+        yaw = quat_to_yaw(quat_wxyz)
+        if self.prev_yaw is not None:  # unwrap: nearest equivalent of the previous row's yaw
+            yaw += 2 * np.pi * round((self.prev_yaw - yaw) / (2 * np.pi))
+        self.prev_yaw = yaw
+        return np.concatenate([row[:2], [yaw], row[7:]])
+
+    def segment(self, elem: etree._Element) -> Segment:
+        kind = _TAGS[elem.tag]
+        confs = []
+        for child in elem:
+            if not isinstance(child.tag, str):
+                continue  # comments
+            if child.tag != "Conf":
+                raise self.error(f"unexpected <{child.tag}> in <{elem.tag}>", child)
+            confs.append(self.config(child))
+        if not confs:
+            raise self.error(f"<{elem.tag}> has no <Conf> rows", elem)
+        obj = link = None
+        if kind == "transfer":
+            obj, link = elem.get("object"), elem.get("link")
+            missing = [a for a, v in (("object", obj), ("link", link)) if not v]
+            if missing:
+                raise self.error(f"<Transfer> lacks attribute(s) {', '.join(missing)}", elem)
+        return Segment(kind, np.array(confs), obj, link, elem.get("action", ""))
+
+    def read(self) -> TaskPlan:
+        try:
+            root = etree.parse(str(self.path)).getroot()
+        except OSError as exc:
+            raise ConfigError(f"cannot read task file: {exc}", path=self.path) from None
+        except etree.XMLSyntaxError as exc:
+            raise ConfigError(exc.msg, path=self.path, line=exc.lineno) from None
+        if root.tag != "Task":
+            raise self.error(f"root element must be <Task>, found <{root.tag}>", root)
+        scene = root.get("name")
+        if not scene:
+            raise self.error("<Task> needs name= (the scene file)", root)
+        scene_path = Path(scene)
+        if not scene_path.is_absolute():
+            scene_path = self.path.parent / scene_path
+        objects: dict[str, Pose] = {}
+        segments: list[Segment] = []
+        for elem in root:
+            if not isinstance(elem.tag, str):
+                continue
+            if elem.tag == "Initialstate":
+                for obj in elem:
+                    if not isinstance(obj.tag, str):
+                        continue
+                    name = obj.get("object")
+                    if obj.tag != "Object" or not name:
+                        raise self.error("expected <Object object=NAME>x y z qx qy qz qw", obj)
+                    if name in objects:
+                        raise self.error(f"object {name!r} listed twice", obj)
+                    values = self.numbers(obj, 7)
+                    if np.linalg.norm(values[3:]) < 1e-9:
+                        raise self.error("zero quaternion", obj)
+                    objects[name] = Pose.from_xyz_xyzw(values)
+            elif elem.tag in _TAGS:
+                segments.append(self.segment(elem))
+            else:
+                raise self.error(f"unexpected <{elem.tag}> (valid: Initialstate, Transit, "
+                                 "Transfer)", elem)
+        if not segments:
+            raise self.error("the task has no <Transit> or <Transfer> segments", root)
+        return TaskPlan(scene_path, objects, segments)
+
+
+def read_taskfile(path: str | Path) -> TaskPlan:
+    """Read a task file; ConfigError with file and line for anything malformed."""
+    return _Reader(Path(path)).read()

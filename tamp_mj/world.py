@@ -1,0 +1,485 @@
+"""The geometric world: robot configuration, object poses and fast collision checking.
+
+A :class:`World` holds two compiled copies of one scene. ``physics_model`` is exactly what
+the file says (the simulator and renderer use it). ``model`` is a private planning copy
+whose collision bits are rewritten so that one ``mj_kinematics`` + ``mj_collision`` answers
+"is the robot in collision?": scene-vs-scene pairs (objects resting on counters, the
+kitchen against itself) are filtered out, and every grasping link carries one disabled
+"ghost" copy of each movable object's geoms, switched on while that object is attached.
+
+The scene convention (see assets/tiago_kitchen/tiago.xml) is: the robot is the subtree of
+``base_link``; robot geoms with contype bit 1 are the arm (they also collide with the robot
+body and the floor), other robot geoms are the body; movable objects are bodies with a free
+joint; everything else that collides is static, and static planes are the floor.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+
+import mujoco
+import numpy as np
+
+from tamp_mj.errors import ModelError, UnknownNameError
+from tamp_mj.geometry import Pose
+
+ROBOT_NAME = "tiago"
+ROBOT_ROOT = "base_link"
+ROBOT_JOINTS: tuple[str, ...] = (
+    "base_x",
+    "base_y",
+    "base_yaw",
+    "torso_lift_joint",
+    "arm_1_joint",
+    "arm_2_joint",
+    "arm_3_joint",
+    "arm_4_joint",
+    "arm_5_joint",
+    "arm_6_joint",
+    "arm_7_joint",
+    "gripper_left_finger_joint",
+    "gripper_right_finger_joint",
+    "head_1_joint",
+    "head_2_joint",
+)
+BASE_JOINTS: tuple[str, ...] = ROBOT_JOINTS[:3]
+GRASP_LINK = "arm_7_link"
+TOOL_SITE = "gripper_tcp"
+GRASP_WELD_PREFIX = "grasp_"
+# How deep an attached object may sink into the static scene and still count as resting on
+# it: at pick and place time the carried object stands on the counter.
+RESTING_TOLERANCE = 0.002
+
+# Planning collision groups (contype bits); _AFFINITY says which groups each one touches.
+_ARM, _BODY, _STATIC, _OBJECT, _GHOST, _FLOOR = 1, 2, 4, 8, 16, 32
+_AFFINITY = {
+    _ARM: _ARM | _BODY | _STATIC | _OBJECT | _GHOST | _FLOOR,
+    _BODY: _ARM | _STATIC | _OBJECT | _GHOST,
+    _STATIC: _ARM | _BODY | _GHOST,
+    _FLOOR: _ARM | _GHOST,
+    _OBJECT: _ARM | _BODY | _GHOST,
+    _GHOST: _ARM | _BODY | _STATIC | _OBJECT | _FLOOR,
+}
+
+
+@dataclass(frozen=True, slots=True)
+class Attachment:
+    """An object carried rigidly by a link: its pose in the link frame, taken at grasp time."""
+
+    link: str
+    relative: Pose
+
+
+@dataclass(frozen=True, eq=False)
+class Robot:
+    """Joint bookkeeping for the configuration vector ``q`` (order of :data:`ROBOT_JOINTS`).
+
+    ``lower``/``upper`` are the joint ranges; the unlimited base yaw gets [-pi, pi] and
+    ``limited`` False (it is a wrapped angle).
+    """
+
+    name: str
+    joints: tuple[str, ...]
+    joint_ids: np.ndarray
+    qpos_adr: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    limited: np.ndarray
+    links: tuple[str, ...]
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+    def index(self, joint: str) -> int:
+        """Position of ``joint`` in q."""
+        try:
+            return self.joints.index(joint)
+        except ValueError:
+            raise UnknownNameError("joint", joint, self.joints) from None
+
+
+@dataclass(frozen=True, slots=True)
+class _Ghost:
+    geom_id: int  # in the planning model
+    source_geom: int  # the object geom it mirrors (same id in both models)
+    local: Pose  # pose of that geom in the object's body frame
+
+
+def _name(model: mujoco.MjModel, obj: mujoco.mjtObj, i: int) -> str:
+    return mujoco.mj_id2name(model, obj, i) or ""
+
+
+def _body_pose(data: mujoco.MjData, body: int) -> Pose:
+    return Pose(data.xpos[body].copy(), data.xquat[body].copy())
+
+
+class World:
+    """Robot + scene for planning; see the module docstring for the two models."""
+
+    def __init__(self, spec_path: Path, clearance: float) -> None:
+        self.path = spec_path
+        try:
+            physics_spec = mujoco.MjSpec.from_file(str(spec_path))
+            self.physics_model = physics_spec.compile()
+            planning_spec = mujoco.MjSpec.from_file(str(spec_path))
+        except (ValueError, RuntimeError) as exc:
+            raise ModelError(f"cannot load scene {spec_path}: {exc}") from exc
+        pm = self.physics_model
+        self.robot = self._make_robot(pm)
+        self.objects: tuple[str, ...] = tuple(
+            _name(pm, mujoco.mjtObj.mjOBJ_BODY, int(pm.jnt_bodyid[j]))
+            for j in range(pm.njnt)
+            if pm.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
+            and pm.body_parentid[pm.jnt_bodyid[j]] == 0
+        )
+        self._grasp_links = self._find_grasp_links(pm)
+        ghost_names = self._add_ghosts(planning_spec)
+        try:
+            self.model = planning_spec.compile()
+        except (ValueError, RuntimeError) as exc:
+            raise ModelError(f"cannot build the planning copy of {spec_path}: {exc}") from exc
+        self._data = mujoco.MjData(self.model)
+        m = self.model
+
+        self._object_body = {o: m.body(o).id for o in self.objects}
+        self._object_qadr = {
+            o: int(m.jnt_qposadr[m.body_jntadr[b]]) for o, b in self._object_body.items()
+        }
+        # Object bodies carry no ghosts, so their geoms keep their order in both models.
+        physics_geoms = {o: self._physics_object_geoms(o) for o in self.objects}
+        self._object_geoms = {
+            o: [
+                int(m.body_geomadr[self._object_body[o]] + g - pm.body_geomadr[pm.body(o).id])
+                for g in physics_geoms[o]
+            ]
+            for o in self.objects
+        }
+        self._ghosts: dict[tuple[str, str], list[_Ghost]] = {
+            (link, obj): [
+                _Ghost(m.geom(n).id, g, Pose(pm.geom_pos[g].copy(), pm.geom_quat[g].copy()))
+                for n, g in zip(names, physics_geoms[obj], strict=True)
+            ]
+            for (link, obj), names in ghost_names.items()
+        }
+        self._ghost_label = {
+            ghost.geom_id: _name(pm, mujoco.mjtObj.mjOBJ_GEOM, ghost.source_geom) or obj
+            for (_, obj), ghosts in self._ghosts.items()
+            for ghost in ghosts
+        }
+        self._geom_label = [self._label(g) for g in range(m.ngeom)]
+        self._assign_collision_groups(clearance)
+
+        adr = self.robot.qpos_adr
+        contiguous = bool(np.all(np.diff(adr) == 1))
+        self._qsel: slice | np.ndarray = slice(int(adr[0]), int(adr[-1]) + 1) if contiguous else adr
+        self._attached: dict[str, Attachment] = {}
+        self.attached: Mapping[str, Attachment] = MappingProxyType(self._attached)
+
+        key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "home")
+        if key >= 0:
+            mujoco.mj_resetDataKeyframe(m, self._data, key)
+        else:
+            mujoco.mj_resetData(m, self._data)
+        self._q = self._data.qpos[self._qsel].copy()
+        mujoco.mj_kinematics(m, self._data)
+
+    @classmethod
+    def load(cls, scene: str | Path, *, clearance: float = 0.0) -> World:
+        """Load an MJCF scene; the state starts at keyframe ``home`` if the scene has one.
+
+        ``clearance`` (m) makes the robot (and carried objects) count as colliding when
+        closer than that to anything.
+        """
+        path = Path(scene)
+        if not path.is_file():
+            raise ModelError(f"scene file not found: {path}")
+        return cls(path, float(clearance))
+
+    # ----------------------------------------------------------------------- construction
+
+    @staticmethod
+    def _make_robot(m: mujoco.MjModel) -> Robot:
+        ids = []
+        for j in ROBOT_JOINTS:
+            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)
+            if jid < 0:
+                raise ModelError(
+                    f"scene has no robot joint {j!r} (needs {', '.join(ROBOT_JOINTS)})"
+                )
+            ids.append(jid)
+        joint_ids = np.array(ids)
+        limited = m.jnt_limited[joint_ids].astype(bool)
+        lower = np.where(limited, m.jnt_range[joint_ids, 0], -np.pi)
+        upper = np.where(limited, m.jnt_range[joint_ids, 1], np.pi)
+        root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, ROBOT_ROOT)
+        links = tuple(
+            _name(m, mujoco.mjtObj.mjOBJ_BODY, b)
+            for b in range(m.nbody)
+            if World._in_subtree(m, b, root)
+        )
+        return Robot(
+            name=ROBOT_NAME,
+            joints=ROBOT_JOINTS,
+            joint_ids=joint_ids,
+            qpos_adr=m.jnt_qposadr[joint_ids].copy(),
+            lower=lower,
+            upper=upper,
+            limited=limited,
+            links=links,
+        )
+
+    @staticmethod
+    def _in_subtree(m: mujoco.MjModel, body: int, root: int) -> bool:
+        while body > 0:
+            if body == root:
+                return True
+            body = int(m.body_parentid[body])
+        return False
+
+    @staticmethod
+    def _collides(m: mujoco.MjModel, g: int) -> bool:
+        return bool(m.geom_contype[g] or m.geom_conaffinity[g])
+
+    def _find_grasp_links(self, m: mujoco.MjModel) -> dict[str, tuple[str, ...]]:
+        """Grasping links (body1 of the ``grasp_<object>`` welds) -> objects they can hold."""
+        links: dict[str, list[str]] = {GRASP_LINK: list(self.objects)}
+        for e in range(m.neq):
+            name = _name(m, mujoco.mjtObj.mjOBJ_EQUALITY, e)
+            if m.eq_type[e] != mujoco.mjtEq.mjEQ_WELD or not name.startswith(GRASP_WELD_PREFIX):
+                continue
+            link = _name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.eq_obj1id[e]))
+            obj = _name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.eq_obj2id[e]))
+            if obj in self.objects and obj not in links.setdefault(link, []):
+                links[link].append(obj)
+        return {link: tuple(objs) for link, objs in links.items() if link in self.robot.links}
+
+    def _physics_object_geoms(self, obj: str) -> list[int]:
+        """Collision geoms of an object body, as ids in the physics model."""
+        pm = self.physics_model
+        b = pm.body(obj).id
+        return [g for g in range(pm.ngeom) if pm.geom_bodyid[g] == b and self._collides(pm, g)]
+
+    def _add_ghosts(self, spec: mujoco.MjSpec) -> dict[tuple[str, str], list[str]]:
+        """Disabled copies of every object's collision geoms on every grasping link."""
+        pm = self.physics_model
+        names: dict[tuple[str, str], list[str]] = {}
+        for link, objs in self._grasp_links.items():
+            body = spec.body(link)
+            for obj in objs:
+                for k, g in enumerate(self._physics_object_geoms(obj)):
+                    name = f"ghost:{link}:{obj}:{k}"
+                    body.add_geom(
+                        name=name,
+                        type=mujoco.mjtGeom(int(pm.geom_type[g])),
+                        size=pm.geom_size[g].copy(),
+                        contype=0,
+                        conaffinity=0,
+                        mass=0.0,
+                        group=5,
+                        rgba=[0, 0, 0, 0],
+                    )
+                    names.setdefault((link, obj), []).append(name)
+        return names
+
+    def _label(self, g: int) -> str:
+        """Name used in collision reports: the geom's, else its body's; ghosts say the object."""
+        m = self.model
+        if g in self._ghost_label:
+            return self._ghost_label[g]
+        return _name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or _name(
+            m, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[g])
+        )
+
+    def _assign_collision_groups(self, clearance: float) -> None:
+        m = self.model
+        root = m.body(ROBOT_ROOT).id
+        object_bodies = set(self._object_body.values())
+        self._group = np.zeros(m.ngeom, dtype=np.int32)
+        for g in range(m.ngeom):
+            body = int(m.geom_bodyid[g])
+            if g in self._ghost_label or not self._collides(m, g):
+                group = 0
+            elif self._in_subtree(m, body, root):
+                group = _ARM if m.geom_contype[g] & _ARM else _BODY
+            elif body in object_bodies:
+                group = _OBJECT
+            elif m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE:
+                group = _FLOOR
+            else:
+                group = _STATIC
+            self._group[g] = group
+            m.geom_contype[g] = group
+            m.geom_conaffinity[g] = _AFFINITY[group] if group else 0
+            m.geom_margin[g] = clearance if group in (_ARM, _BODY) else 0.0
+            m.geom_gap[g] = 0.0
+        for ghosts in self._ghosts.values():
+            for ghost in ghosts:
+                m.geom_margin[ghost.geom_id] = clearance
+
+    # ----------------------------------------------------------------------- state
+
+    def config(self) -> np.ndarray:
+        """Current robot configuration (a copy)."""
+        return self._q.copy()
+
+    def set_config(self, q: Sequence[float] | np.ndarray) -> None:
+        self._q = self._checked_q(q).copy()
+
+    def _checked_q(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
+        arr = np.asarray(q, dtype=float)
+        if arr.shape != (self.robot.dof,):
+            raise ModelError(
+                f"robot configuration must have {self.robot.dof} values, got {arr.shape}"
+            )
+        return arr
+
+    def _object_qadr_of(self, name: str) -> int:
+        try:
+            return self._object_qadr[name]
+        except KeyError:
+            raise UnknownNameError("object", name, self.objects) from None
+
+    def object_pose(self, name: str) -> Pose:
+        """World pose of an object; an attached one is where its link carries it now."""
+        adr = self._object_qadr_of(name)
+        att = self._attached.get(name)
+        if att is not None:
+            return self.link_pose(att.link) * att.relative
+        qpos = self._data.qpos
+        return Pose(qpos[adr : adr + 3].copy(), qpos[adr + 3 : adr + 7].copy())
+
+    def object_poses(self) -> dict[str, Pose]:
+        return {o: self.object_pose(o) for o in self.objects}
+
+    def set_object_pose(self, name: str, pose: Pose) -> None:
+        adr = self._object_qadr_of(name)
+        if name in self._attached:
+            raise ModelError(
+                f"object {name!r} is attached to {self._attached[name].link}; detach it first"
+            )
+        self._data.qpos[adr : adr + 3] = pose.pos
+        self._data.qpos[adr + 3 : adr + 7] = pose.quat
+
+    def _body_id(self, link: str) -> int:
+        b = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, link)
+        if b < 0:
+            valid = (
+                _name(self.model, mujoco.mjtObj.mjOBJ_BODY, i) for i in range(1, self.model.nbody)
+            )
+            raise UnknownNameError("link", link, valid)
+        return b
+
+    def _forward(self, q: Sequence[float] | np.ndarray | None) -> mujoco.MjData:
+        d = self._data
+        d.qpos[self._qsel] = self._q if q is None else self._checked_q(q)
+        mujoco.mj_kinematics(self.model, d)
+        return d
+
+    def link_pose(self, link: str, q: Sequence[float] | np.ndarray | None = None) -> Pose:
+        """World pose of a body frame at ``q`` (default: the current configuration)."""
+        b = self._body_id(link)
+        return _body_pose(self._forward(q), b)
+
+    def tool_pose(self, q: Sequence[float] | np.ndarray | None = None) -> Pose:
+        """World pose of the tool centre point (site ``gripper_tcp``; z approach, y closing)."""
+        d = self._forward(q)
+        s = self.model.site(TOOL_SITE).id
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, d.site_xmat[s])
+        return Pose(d.site_xpos[s].copy(), quat)
+
+    # ----------------------------------------------------------------------- collisions
+
+    def is_valid(self, q: np.ndarray) -> bool:
+        """True iff the robot at ``q`` (carrying the attached objects) touches nothing.
+
+        Hot path: no argument checking beyond what numpy does on assignment.
+        """
+        d = self._data
+        d.qpos[self._qsel] = q
+        mujoco.mj_kinematics(self.model, d)
+        mujoco.mj_collision(self.model, d)
+        if d.ncon == 0:
+            return True
+        return bool(self._attached) and not self._blocking_contacts(d)
+
+    def _blocking_contacts(self, d: mujoco.MjData) -> list[int]:
+        """Indices of contacts that are not an attached object resting on the static scene."""
+        group = self._group
+        out = []
+        for i in range(d.ncon):
+            c = d.contact[i]
+            pair = group[c.geom1] | group[c.geom2]
+            resting = pair in (_GHOST | _STATIC, _GHOST | _FLOOR) and c.dist > -RESTING_TOLERANCE
+            if not resting:
+                out.append(i)
+        return out
+
+    def collisions(self, q: Sequence[float] | np.ndarray) -> list[tuple[str, str]]:
+        """Named pairs (geom name, or body name for unnamed geoms) in contact at ``q``."""
+        d = self._data
+        d.qpos[self._qsel] = self._checked_q(q)
+        mujoco.mj_kinematics(self.model, d)
+        mujoco.mj_collision(self.model, d)
+        labels = self._geom_label
+        pairs = []
+        for i in self._blocking_contacts(d):
+            c = d.contact[i]
+            pair = (labels[c.geom1], labels[c.geom2])
+            if pair not in pairs:
+                pairs.append(pair)
+        return pairs
+
+    # ----------------------------------------------------------------------- attach
+
+    def attach(self, obj: str, link: str = GRASP_LINK) -> Pose:
+        """Carry ``obj`` rigidly with ``link`` from now on; returns its pose in the link frame."""
+        self._object_qadr_of(obj)
+        if link not in self._grasp_links:
+            raise UnknownNameError("grasping link", link, self._grasp_links)
+        if obj in self._attached:
+            raise ModelError(f"object {obj!r} is already attached to {self._attached[obj].link}")
+        ghosts = self._ghosts.get((link, obj))
+        if not ghosts:
+            raise UnknownNameError(f"object for link {link}", obj, self._grasp_links[link])
+        relative = self.link_pose(link).inverse() * self.object_pose(obj)
+        m = self.model
+        for ghost in ghosts:
+            pose = relative * ghost.local
+            m.geom_pos[ghost.geom_id] = pose.pos
+            m.geom_quat[ghost.geom_id] = pose.quat
+            m.geom_contype[ghost.geom_id] = _GHOST
+            m.geom_conaffinity[ghost.geom_id] = _AFFINITY[_GHOST]
+            self._group[ghost.geom_id] = _GHOST
+        for g in self._object_geoms[obj]:
+            m.geom_contype[g] = 0
+            m.geom_conaffinity[g] = 0
+        self._attached[obj] = Attachment(link, relative)
+        return relative
+
+    def detach(self, obj: str) -> None:
+        """Release ``obj`` where its link holds it at the current configuration."""
+        self._object_qadr_of(obj)
+        att = self._attached.get(obj)
+        if att is None:
+            raise ModelError(f"object {obj!r} is not attached")
+        pose = self.object_pose(obj)
+        m = self.model
+        for ghost in self._ghosts[att.link, obj]:
+            m.geom_contype[ghost.geom_id] = 0
+            m.geom_conaffinity[ghost.geom_id] = 0
+            self._group[ghost.geom_id] = 0
+        for g in self._object_geoms[obj]:
+            m.geom_contype[g] = _OBJECT
+            m.geom_conaffinity[g] = _AFFINITY[_OBJECT]
+        del self._attached[obj]
+        self.set_object_pose(obj, pose)
+
+    @property
+    def grasp_links(self) -> Mapping[str, tuple[str, ...]]:
+        """Links that can carry objects -> the objects each can carry."""
+        return MappingProxyType(self._grasp_links)

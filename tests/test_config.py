@@ -1,0 +1,379 @@
+"""TAMP configuration reader and validation: both dialects, one test per problem kind."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp_mj.config import check_config, parse_config
+from tamp_mj.errors import ConfigError, PositionedError
+from tamp_mj.paths import ASSETS_DIR, KITCHEN_CONFIGS
+
+SHARED = Path(__file__).resolve().parents[2] / "shared"
+EXAMPLES = SHARED / "reference" / "kautham_examples"
+WAREHOUSE = EXAMPLES / "tampconfig_warehouse_can.xml"
+REDCAN = KITCHEN_CONFIGS / "tampconfig_redcan.xml"
+
+needs_shared = pytest.mark.skipif(not WAREHOUSE.is_file(), reason="../shared is absent")
+
+
+def redcan_text() -> str:
+    """The shipped paper-dialect config with absolute paths, so it works from tmp_path."""
+    text = REDCAN.read_text()
+    text = text.replace('"domain.pddl"', f'"{KITCHEN_CONFIGS / "domain.pddl"}"')
+    text = text.replace('"problem_redcan.pddl"', f'"{KITCHEN_CONFIGS / "problem_redcan.pddl"}"')
+    return text.replace("../../assets", str(ASSETS_DIR))
+
+
+def write(tmp_path: Path, text: str, name: str = "config.xml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def line_of(text: str, needle: str, occurrence: int = 1) -> int:
+    """1-based line of the ``occurrence``-th line containing ``needle``."""
+    hits = [i + 1 for i, line in enumerate(text.splitlines()) if needle in line]
+    return hits[occurrence - 1]
+
+
+def mutate(tmp_path: Path, old: str, new: str, count: int = 1) -> tuple[Path, str]:
+    text = redcan_text()
+    assert old in text, old
+    text = text.replace(old, new, count)
+    return write(tmp_path, text), text
+
+
+def problems_of(path: Path) -> list[PositionedError]:
+    return check_config(parse_config(path))
+
+
+def only(problems: list[PositionedError], needle: str) -> PositionedError:
+    found = [p for p in problems if needle in str(p)]
+    assert len(found) == 1, [str(p) for p in problems]
+    return found[0]
+
+
+# ---- both dialects parse ----------------------------------------------------------------
+
+
+def test_paper_dialect_parses_with_quaternion_poses() -> None:
+    config = parse_config(REDCAN)
+    assert config.problems == ()
+    assert (config.dialect, config.orientation) == ("paper", "quaternion")
+    assert config.scene is not None and config.scene.path == ASSETS_DIR / "tiago_kitchen/scene.xml"
+    (can,) = config.objects
+    assert can.body == "cokecan_2"
+    np.testing.assert_allclose(can.pose.pos, [1.17, -0.40, 0.902])
+    np.testing.assert_allclose(can.pose.quat, [1, 0, 0, 0])
+    pick = config.find_action("PICK", ["TIAGO", "REDCAN", "COUNTERA"])
+    assert pick is not None and pick.spec.grasps[0].name == "topgrasp"
+    assert len(pick.spec.grasps[0].values) == 9
+
+
+def test_shipped_paper_config_is_valid() -> None:
+    assert problems_of(REDCAN) == []
+
+
+@needs_shared
+def test_warehouse_kautham_dialect_parses() -> None:
+    config = parse_config(WAREHOUSE)
+    assert config.problems == ()
+    assert (config.dialect, config.orientation) == ("kautham", "axis-angle")
+    assert config.directory == "/demos/OMPL_geo_demos/Tiago_warehouse/"
+    (can,) = config.objects
+    assert (can.name, can.body) == ("REDCAN", "can")
+    np.testing.assert_allclose(can.pose.quat, [1, 0, 0, 0])  # axis (1,0,0), angle 0
+    pick = config.find_action("pick", ["tiago", "redcan", "counterb"])
+    assert pick is not None
+    assert pick.spec.link is not None and pick.spec.link.value == 14
+    assert pick.spec.robot is not None and pick.spec.robot.value == 0
+    assert [g.name for g in pick.spec.grasp_transforms] == [
+        "lateralgrasp1", "lateralgrasp2", "lateralgrasp3"
+    ]
+    # Grasptransf is x y z qx qy qz qw in every dialect
+    np.testing.assert_allclose(
+        pick.spec.grasp_transforms[0].transform.quat,
+        np.array([0.695, 0.716, -0.064, -0.020]) / np.linalg.norm([0.695, 0.716, -0.064, -0.020]),
+    )
+    place = config.find_action("place", ["tiago", "redcan", "counterc"])
+    assert place is not None and place.spec.pose_region is not None
+    assert place.spec.pose_region.xmax == pytest.approx(4.4875)
+    move = config.find_action("move", ["TIAGO", "COUNTERC", "COUNTERB"])  # used in reverse
+    assert move is not None and move.reversed
+    assert move.from_controls is not None and move.from_controls.values == (0.765, 0.346, 0.25)
+
+
+@needs_shared
+def test_warehouse_check_reports_the_missing_scene(tmp_path: Path) -> None:
+    # lay the example out as its config expects, so only the scene (and cntr files) are absent
+    shutil.copy(WAREHOUSE, tmp_path / WAREHOUSE.name)
+    (tmp_path / "ff-domains").mkdir()
+    shutil.copy(EXAMPLES / "manipulationdomain.pddl", tmp_path / "ff-domains")
+    shutil.copy(EXAMPLES / "manipulation_problem_warehouse_can", tmp_path / "ff-domains")
+    problems = problems_of(tmp_path / WAREHOUSE.name)
+    scene = only(problems, "scene file not found")
+    assert scene.line == 6 and scene.element == "kautham"
+    assert "tiago_warehouse_counterABC.xml" in str(scene)
+    # the config grounds only 4 of the moves the task planner may produce
+    assert any("(move TIAGO counterA counterC)" in str(p) for p in problems)
+
+
+def test_orientation_override_and_attribute_order(tmp_path: Path) -> None:
+    path, _ = mutate(tmp_path, "<Config>", '<Config orientation="axis-angle">')
+    text = path.read_text().replace(
+        '<Object name="cokecan_2">1.17 -0.40 0.902 0 0 0 1</Object>',
+        '<Object name="cokecan_2">1.17 -0.40 0.902 0 0 1 1.5707963</Object>',
+    ).replace('<Pick robot="Tiago" object="redcan" region="counterA">',
+              '<Pick region="counterA" object="redcan" robot="Tiago">')
+    config = parse_config(write(tmp_path, text))
+    assert config.orientation == "axis-angle"
+    np.testing.assert_allclose(config.objects[0].pose.quat, [np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
+    assert config.find_action("pick", ["tiago", "redcan", "countera"]) is not None
+
+
+# ---- XML syntax errors ------------------------------------------------------------------
+
+
+def test_duplicate_region_attribute_explains_the_fix(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, 'region_from="counterA" region_to="counterB"',
+                        'region="counterA" region="counterB"')
+    with pytest.raises(ConfigError) as exc:
+        parse_config(path)
+    assert exc.value.path == str(path)
+    assert exc.value.line == line_of(text, 'region="counterA" region="counterB"')
+    assert 'region_from="FROM" region_to="TO"' in str(exc.value)
+
+
+def test_template_pddl_tag_explains_the_fix(tmp_path: Path) -> None:
+    old = f'<pddldomain name="{KITCHEN_CONFIGS / "domain.pddl"}"/>'
+    path, text = mutate(tmp_path, old, '<pddl domain name="domain.pddl"/>')
+    with pytest.raises(ConfigError) as exc:
+        parse_config(path)
+    assert exc.value.line == line_of(text, "<pddl domain")
+    assert "<pddldomain" in str(exc.value)
+
+
+# ---- structural problems (reader) -------------------------------------------------------
+
+
+def test_bad_number(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Conf>0.475 0.550 0.500</Conf>", "<Conf>0.475 x 0.500</Conf>")
+    err = only(problems_of(path), "expected numbers")
+    assert (err.path, err.line, err.element) == (str(path), line_of(text, "0.475 x"), "Conf")
+
+
+def test_pose_of_wrong_length(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "1.17 -0.40 0.902 0 0 0 1", "1.17 -0.40 0.902 0 0 1")
+    err = only(problems_of(path), "expected 7 numbers, got 6")
+    assert (err.line, err.element) == (line_of(text, "1.17 -0.40"), "Object")
+
+
+def test_unknown_child_element_lists_valid(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, '<Graspconf grasp="topgrasp">', '<Graspcnf grasp="topgrasp">')
+    text = text.replace("</Graspconf>", "</Graspcnf>", 1)
+    path = write(tmp_path, text)
+    err = only(problems_of(path), "unknown element")
+    assert err.line == line_of(text, "<Graspcnf") and "Graspconf" in str(err)
+
+
+def test_missing_symbol_attribute(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, ' region_to="counterB"', "")
+    err = only(problems_of(path), "needs the attributes")
+    assert err.line == line_of(text, "<Move ") and "region_to=" in str(err)
+
+
+def test_mixed_dialect_needs_explicit_orientation(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Conf>0.700 0.300 0.250</Conf>",
+                        "<InitControls>0.700 0.300 0.250</InitControls>")
+    text = text.replace("<Conf>0.475 0.550 0.500</Conf>",
+                        "<GoalControls>0.475 0.550 0.500</GoalControls>")
+    text = text.replace('<Graspconf grasp="topgrasp">', '<GraspControls grasp="topgrasp">', 1)
+    text = text.replace("</Graspconf>", "</GraspControls>", 1)
+    path = write(tmp_path, text)
+    err = only(problems_of(path), "mixes the paper's tags")
+    assert err.line == line_of(text, "<Config>")
+    fixed = write(tmp_path, text.replace("<Config>", '<Config orientation="quaternion">'))
+    assert problems_of(fixed) == []
+
+
+# ---- names against the PDDL files -------------------------------------------------------
+
+
+def test_missing_pddl_file(tmp_path: Path) -> None:
+    old = f'<pddlproblem name="{KITCHEN_CONFIGS / "problem_redcan.pddl"}"/>'
+    path, text = mutate(tmp_path, old, '<pddlproblem name="nowhere.pddl"/>')
+    err = only(problems_of(path), "PDDL problem file not found")
+    assert (err.line, err.element) == (line_of(text, "nowhere.pddl"), "pddlproblem")
+    assert str(tmp_path / "nowhere.pddl") in str(err)
+
+
+def test_pddl_syntax_error_points_into_the_pddl_file(tmp_path: Path) -> None:
+    bad = tmp_path / "problem.pddl"
+    bad.write_text((KITCHEN_CONFIGS / "problem_redcan.pddl").read_text().replace(
+        "(in redcan counterA)", "(in redcan counterA counterB)"))
+    old = f'<pddlproblem name="{KITCHEN_CONFIGS / "problem_redcan.pddl"}"/>'
+    path, _ = mutate(tmp_path, old, '<pddlproblem name="problem.pddl"/>')
+    (err,) = problems_of(path)
+    assert err.path == str(bad) and err.line == line_of(bad.read_text(), "(in redcan")
+
+
+def test_unknown_action_element(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Actions>", '<Actions>\n    <Push robot="Tiago"/>')
+    err = only(problems_of(path), "no PDDL action 'push'")
+    assert err.line == line_of(text, "<Push") and "move, pick, place" in str(err)
+
+
+def test_unknown_pddl_symbol(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, 'object="redcan" region="counterB">',
+                        'object="redcan" region="counterC">')
+    err = only(problems_of(path), "'counterC'")
+    assert err.line == line_of(text, 'region="counterC"')
+    assert "counterA, counterB, redcan, Tiago" in str(err)
+
+
+def test_symbol_of_wrong_type(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, 'object="redcan" region="counterB">',
+                        'object="counterA" region="counterB">')
+    err = only(problems_of(path), "is a location")
+    assert err.line == line_of(text, 'object="counterA"')
+
+
+def test_unknown_robot_symbol(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, '<Robot name="Tiago"', '<Robot name="Pepper"')
+    err = only(problems_of(path), "robot 'Pepper'")
+    assert (err.line, err.element) == (line_of(text, "Pepper"), "Robot")
+
+
+def test_ground_action_without_element(tmp_path: Path) -> None:
+    text = redcan_text()
+    start = text.index('    <Pick robot="Tiago" object="redcan" region="counterB">')
+    end = text.index("</Pick>", start) + len("</Pick>")
+    text = text[:start] + text[end:]
+    path = write(tmp_path, text)
+    err = only(problems_of(path), "(pick Tiago redcan counterB)")
+    assert (err.line, err.element) == (line_of(text, "<Actions>"), "Actions")
+    assert '<Pick robot="Tiago" object="redcan" region="counterB">' in str(err)
+
+
+def test_duplicate_action_element(tmp_path: Path) -> None:
+    move = '<Move robot="Tiago" region_from="counterA" region_to="counterB">'
+    back = '<Move robot="Tiago" region_from="counterB" region_to="counterA">'
+    path, text = mutate(tmp_path, "</Actions>", f"{back}<Cont>x.cntr</Cont></Move>\n"
+                        f"  {move}<Cont>x.cntr</Cont></Move>\n  </Actions>")
+    err = only(problems_of(path), "given twice")
+    assert err.line == line_of(text, move, 2) and f"line {line_of(text, move)}" in str(err)
+
+
+# ---- names and vectors against the scene and control sets -------------------------------
+
+
+def test_scene_is_a_kautham_problem(tmp_path: Path) -> None:
+    kautham = write(tmp_path, '<?xml version="1.0"?>\n<Problem name="x"/>\n', "problem.xml")
+    path, text = mutate(tmp_path, f'"{ASSETS_DIR}/tiago_kitchen/scene.xml"', f'"{kautham}"')
+    err = only(problems_of(path), "Kautham problem file")
+    assert (err.line, err.element) == (line_of(text, "problem.xml"), "kautham")
+    assert '<scene name="scene.xml"/>' in str(err)
+
+
+def test_unknown_scene_object(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Obj>cokecan_2</Obj>", "<Obj>cokecan_9</Obj>")
+    err = only(problems_of(path), "cokecan_9")
+    assert (err.line, err.element) == (line_of(text, "cokecan_9"), "Obj")
+    assert "cokecan_1, cokecan_2, glass_1, glass_2" in str(err)
+
+
+def test_unknown_link(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Link>arm_7_link</Link>", "<Link>arm_9_link</Link>")
+    err = only(problems_of(path), "unknown link")
+    assert (err.line, err.element) == (line_of(text, "arm_9_link"), "Link")
+    assert "arm_7_link" in str(err)
+
+
+def test_link_index_out_of_range(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Link>arm_7_link</Link>", "<Link>14</Link>")
+    err = only(problems_of(path), "link index 14 out of range")
+    assert err.line == line_of(text, "<Link>14")
+
+
+def test_link_that_cannot_carry(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Link>arm_7_link</Link>", "<Link>8</Link>")
+    assert problems_of(path) == []  # index 8 is arm_7_link
+    path, text = mutate(tmp_path, "<Link>arm_7_link</Link>", "<Link>head_2_link</Link>")
+    err = only(problems_of(path), "cannot carry")
+    assert err.line == line_of(text, "head_2_link")
+
+
+def test_unknown_scene_robot(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Rob>tiago</Rob>", "<Rob>pr2</Rob>")
+    err = only(problems_of(path), "unknown robot 'pr2'")
+    assert (err.line, err.element) == (line_of(text, "pr2"), "Rob")
+
+
+def test_vector_length_against_control_set(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "<Conf>0.475 0.550 0.500</Conf>", "<Conf>0.475 0.550</Conf>")
+    err = only(problems_of(path), "2 values")
+    assert (err.line, err.element) == (line_of(text, "<Conf>0.475 0.550<"), "Conf")
+    assert "has 3 controls" in str(err)
+
+
+def test_control_outside_unit_interval(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, "0.700 0.300 0.250</Robot>", "0.700 1.300 0.250</Robot>")
+    err = only(problems_of(path), "[0, 1]")
+    assert (err.line, err.element) == (line_of(text, "1.300"), "Robot")
+
+
+def test_missing_control_file(tmp_path: Path) -> None:
+    path, text = mutate(tmp_path, f"<Cont>{ASSETS_DIR}/tiago_kitchen/controls/tiago_base.cntr",
+                        "<Cont>controls/missing.cntr")
+    err = only(problems_of(path), "control file not found")
+    assert (err.line, err.element) == (line_of(text, "missing.cntr"), "Cont")
+
+
+def test_bad_control_file_is_positioned_in_the_cntr(tmp_path: Path) -> None:
+    cntr = (ASSETS_DIR / "tiago_kitchen/controls/tiago_base.cntr").read_text()
+    joint = "base_x" if "base_x" in cntr else "tiago/X"
+    bad = write(tmp_path, cntr.replace(joint, "no_such_joint", 1), "bad.cntr")
+    path, _ = mutate(tmp_path, f"<Cont>{ASSETS_DIR}/tiago_kitchen/controls/tiago_base.cntr",
+                     f"<Cont>{bad}")
+    err = only(problems_of(path), "no_such_joint")
+    assert err.path == str(bad) and err.line == line_of(bad.read_text(), "no_such_joint")
+
+
+def test_place_needs_a_target(tmp_path: Path) -> None:
+    text = redcan_text()
+    start = text.index('<Place robot="Tiago" object="redcan" region="counterB">')
+    grasp = text.index("<Graspconf", start)
+    end = text.index("</Graspconf>", grasp) + len("</Graspconf>")
+    text = text[:grasp] + text[end:]
+    path = write(tmp_path, text)
+    err = only(problems_of(path), "a Place needs")
+    assert err.line == line_of(text, '<Place robot="Tiago" object="redcan" region="counterB">')
+
+
+# ---- the CLI ----------------------------------------------------------------------------
+
+
+def _check(path: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "tamp_mj", "check", str(path)],
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_check_cli_valid_and_invalid(tmp_path: Path) -> None:
+    ok = _check(REDCAN)
+    assert ok.returncode == 0, ok.stderr
+    assert "valid" in ok.stdout
+    path, text = mutate(tmp_path, "<Obj>cokecan_2</Obj>", "<Obj>cokecan_9</Obj>")
+    text = text.replace("0.700 0.300 0.250</Robot>", "0.700 1.300 0.250</Robot>")
+    path = write(tmp_path, text)
+    bad = _check(path)
+    assert bad.returncode == 2
+    lines = bad.stderr.splitlines()
+    assert f"{path}:{line_of(text, 'cokecan_9')}: <Obj>: unknown scene object" in bad.stderr
+    assert f"{path}:{line_of(text, '1.300')}: <Robot>: controls must lie in [0, 1]" in bad.stderr
+    assert lines[-1].endswith("2 problem(s)") and "Traceback" not in bad.stderr

@@ -1,0 +1,228 @@
+"""tamp_mj.motion: OMPL adapter, post-processing, statuses, determinism.
+
+The first half runs on a stand-in world (a disc base among walls, 15-joint configurations)
+so the adapter is tested without the kitchen; the second half plans in the real kitchen.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from tamp_mj.errors import UnknownNameError
+from tamp_mj.motion import MotionStatus, plan_motion
+
+N_JOINTS = 15
+BASE_RADIUS = 0.2
+# Wall along x = 0 from y = -1 up to y = 0.4: base moves from x < 0 to x > 0 go around it.
+WALL = (-0.05, 0.05, -1.0, 0.4)
+
+
+class DiscWorld:
+    """Stand-in offering the World attributes motion uses: robot limits, validity, contacts."""
+
+    def __init__(self, boxes: tuple[tuple[float, float, float, float], ...] = (WALL,)) -> None:
+        lower = np.full(N_JOINTS, -1.0)
+        upper = np.full(N_JOINTS, 1.0)
+        lower[2], upper[2] = -np.pi, np.pi
+        lower[11:13], upper[11:13] = 0.0, 0.045
+        limited = np.arange(N_JOINTS) != 2
+        self.robot = SimpleNamespace(lower=lower, upper=upper, limited=limited)
+        self.boxes = boxes
+        self.calls = 0
+
+    def _hits(self, q: np.ndarray) -> bool:
+        x, y = float(q[0]), float(q[1])
+        for x0, x1, y0, y1 in self.boxes:
+            dx = max(x0 - x, 0.0, x - x1)
+            dy = max(y0 - y, 0.0, y - y1)
+            if dx * dx + dy * dy < BASE_RADIUS**2:
+                return True
+        return False
+
+    def is_valid(self, q: np.ndarray) -> bool:
+        self.calls += 1
+        return not self._hits(q)
+
+    def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
+        return [("base_link", "wall")] if self._hits(q) else []
+
+
+@dataclass(frozen=True)
+class LinearControls:
+    """Stand-in ControlSet: control k sets joints ``groups[k]`` to lo + c (hi - lo)."""
+
+    name: str
+    controls: tuple[str, ...]
+    groups: tuple[tuple[int, ...], ...]
+    lo: tuple[float, ...]
+    hi: tuple[float, ...]
+
+    @property
+    def dof_joints(self) -> tuple[str, ...]:
+        return tuple(f"j{i}" for g in self.groups for i in g)
+
+    @property
+    def joint_indices(self) -> np.ndarray:
+        return np.array([i for g in self.groups for i in g])
+
+    def to_config(self, c: np.ndarray, q_ref: np.ndarray | None = None) -> np.ndarray:
+        q = np.zeros(N_JOINTS) if q_ref is None else np.array(q_ref, dtype=float)
+        for k, group in enumerate(self.groups):
+            q[list(group)] = self.lo[k] + c[k] * (self.hi[k] - self.lo[k])
+        return q
+
+    def from_config(self, q: np.ndarray) -> np.ndarray:
+        rows = zip(self.groups, self.lo, self.hi, strict=True)
+        return np.array([(q[g[0]] - lo) / (hi - lo) for g, lo, hi in rows])
+
+
+BASE = LinearControls("base", ("X", "Y", "RZ"), ((0,), (1,), (2,)), (-1, -1, 0), (1, 1, 2 * np.pi))
+ARM = LinearControls("arm", ("A", "G"), ((4,), (11, 12)), (-1, 0), (1, 0.045))
+
+
+def config(x: float = 0.0, y: float = 0.0, yaw: float = 0.0) -> np.ndarray:
+    q = np.zeros(N_JOINTS)
+    q[:3] = x, y, yaw
+    q[11:13] = 0.045
+    q[13] = 0.3  # an uncontrolled joint that must stay put
+    return q
+
+
+def wrap(a: np.ndarray) -> np.ndarray:
+    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
+
+
+def assert_good_path(world, result, start, goal, max_step: float) -> None:
+    assert result.status is MotionStatus.EXACT and result.ok, result.message
+    path = result.path
+    assert path.shape[1] == N_JOINTS
+    np.testing.assert_allclose(path[0], start)
+    np.testing.assert_allclose(path[-1][[0, 1, *range(3, N_JOINTS)]], goal[[0, 1, *range(3, 15)]])
+    assert abs(wrap(path[-1][2] - goal[2])) < 1e-9
+    assert np.max(np.abs(np.diff(path, axis=0))) <= max_step + 1e-9
+    assert all(world.is_valid(q) for q in path)
+
+
+def test_base_path_goes_around_the_wall() -> None:
+    world = DiscWorld()
+    start, goal = config(-0.5, -0.3, 0.0), config(0.5, -0.3, np.pi / 2)
+    result = plan_motion(world, BASE, start, goal, max_step=0.05)
+    assert_good_path(world, result, start, goal, 0.05)
+    assert result.planner == "RRTConnect"
+    assert np.max(result.path[:, 1]) > WALL[3] + BASE_RADIUS  # it really went around
+    assert np.all(result.path[:, 13] == 0.3)
+    assert result.checks > 0 and result.plan_time > 0
+
+
+def test_free_segment_takes_the_direct_path_unless_disabled() -> None:
+    world = DiscWorld()
+    start, goal = config(-0.5, 0.8, 0.0), config(0.5, 0.8, 0.0)
+    direct = plan_motion(world, BASE, start, goal)
+    assert direct.planner == "direct" and direct.waypoints == 2
+    assert_good_path(world, direct, start, goal, 0.05)
+    planned = plan_motion(world, BASE, start, goal, direct=False)
+    assert planned.planner == "RRTConnect"
+    assert_good_path(world, planned, start, goal, 0.05)
+
+
+def test_base_turns_the_short_way_across_pi() -> None:
+    world = DiscWorld(boxes=())
+    start, goal = config(0.0, 0.0, 3.0), config(0.0, 0.0, -3.0)
+    result = plan_motion(world, BASE, start, goal, max_step=0.02)
+    assert_good_path(world, result, start, goal, 0.02)
+    assert abs(result.path[-1, 2] - result.path[0, 2]) == pytest.approx(2 * np.pi - 6.0)
+
+
+def test_coupled_fingers_move_together() -> None:
+    world = DiscWorld(boxes=())
+    start = config()
+    goal = start.copy()
+    goal[4], goal[11:13] = 0.7, 0.0
+    result = plan_motion(world, ARM, start, goal, max_step=0.01)
+    assert_good_path(world, result, start, goal, 0.01)
+    np.testing.assert_allclose(result.path[:, 11], result.path[:, 12])
+    uneven = goal.copy()
+    uneven[12] = 0.02
+    broken = plan_motion(world, ARM, start, uneven)
+    assert broken.status is MotionStatus.INVALID_GOAL and "j12" in broken.message
+
+
+def test_invalid_start_and_goal_name_the_colliding_geoms() -> None:
+    world = DiscWorld()
+    inside, free = config(0.0, 0.0), config(0.6, 0.0)
+    bad_start = plan_motion(world, BASE, inside, free)
+    assert bad_start.status is MotionStatus.INVALID_START and bad_start.path is None
+    assert "base_link/wall" in bad_start.message
+    bad_goal = plan_motion(world, BASE, free, inside)
+    assert bad_goal.status is MotionStatus.INVALID_GOAL and "base_link/wall" in bad_goal.message
+    outside = plan_motion(world, BASE, free, config(2.0, 0.0))
+    assert outside.status is MotionStatus.INVALID_GOAL and "j0" in outside.message
+
+
+def test_unreachable_goal_is_a_failure_without_path() -> None:
+    # The goal sits in a closed pocket: every exit is blocked.
+    pocket = ((-0.6, 0.6, 0.5, 0.55), (-0.6, 0.6, -0.55, -0.5), (-0.6, -0.55, -0.6, 0.6),
+              (0.55, 0.6, -0.6, 0.6))
+    world = DiscWorld(boxes=pocket)
+    result = plan_motion(world, BASE, config(-0.9, -0.9), config(0.0, 0.0), time_limit=0.2)
+    assert result.status in (MotionStatus.TIMEOUT, MotionStatus.APPROXIMATE)
+    assert not result.ok and result.path is None
+
+
+def test_unknown_planner_lists_the_valid_names_and_aliases_work() -> None:
+    world = DiscWorld()
+    with pytest.raises(UnknownNameError) as err:
+        plan_motion(world, BASE, config(-0.5), config(0.5), planner="RRTFancy")
+    assert "RRTConnect" in str(err.value) and "omplPRM" in str(err.value)
+    start, goal = config(-0.5, -0.3), config(0.5, -0.3)
+    result = plan_motion(world, BASE, start, goal, planner="omplRRT", direct=False)
+    assert result.planner == "RRT"
+    assert_good_path(world, result, start, goal, 0.05)
+
+
+@pytest.mark.parametrize("planner", ["KPIECE1", "BITstar", "PRM"])
+def test_other_planners_solve_the_stand_in(planner: str) -> None:
+    world = DiscWorld()
+    start, goal = config(-0.5, -0.3), config(0.5, -0.3, 1.0)
+    result = plan_motion(world, BASE, start, goal, planner=planner, direct=False)
+    assert_good_path(world, result, start, goal, 0.05)
+
+
+def test_informed_planner_refused_on_a_compound_space() -> None:
+    both = LinearControls("both", ("X", "Y", "RZ", "A"), ((0,), (1,), (2,), (4,)),
+                          (-1, -1, 0, -1), (1, 1, 2 * np.pi, 1))
+    with pytest.raises(UnknownNameError, match="RRTConnect"):
+        plan_motion(DiscWorld(), both, config(-0.5), config(0.5), planner="BITstar")
+
+
+def _stand_in_path(seed: int) -> np.ndarray:
+    world = DiscWorld()
+    result = plan_motion(world, BASE, config(-0.5, -0.3), config(0.5, -0.3, 1.0), seed=seed)
+    assert result.ok
+    return result.path
+
+
+def test_same_seed_same_path_in_process() -> None:
+    first, second = _stand_in_path(7), _stand_in_path(7)
+    assert np.array_equal(first, second)
+    assert not np.array_equal(first, _stand_in_path(8))
+
+
+def test_same_seed_same_path_across_processes_without_leak_warnings() -> None:
+    tests_dir = Path(__file__).resolve().parent
+    code = (
+        f"import sys; sys.path.insert(0, {str(tests_dir)!r}); import test_motion as t;"
+        "p = t._stand_in_path(7); print(p.shape[0], repr(float(p.sum())))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert "leaked" not in out.stderr and "Error" not in out.stderr
+    here = _stand_in_path(7)
+    assert out.stdout.split() == [str(here.shape[0]), repr(float(here.sum()))]

@@ -1,0 +1,204 @@
+"""The TAMP client: the paper's kitchen task, grasp order, backtracking, failure, the CLI."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp_mj.paths import ASSETS_DIR, KITCHEN_CONFIGS
+from tamp_mj.tamp import TampStatus, solve
+from tamp_mj.taskfile import read_taskfile, write_taskfile
+
+REDCAN = KITCHEN_CONFIGS / "tampconfig_redcan.xml"
+CONTROLS = ASSETS_DIR / "tiago_kitchen" / "controls"
+HOME = "0.200 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000"
+TOP = "0.900 0.500 0.930 0.620 0.570 0.825 0.110 0.500 1.000"
+#: Base controls (x, y, rz) of the regions (kitchen_facts.md §3); C is an open spot
+#: between the counters, used as a detour.
+BASE = {"counterA": "0.700 0.300 0.250", "counterB": "0.475 0.550 0.500",
+        "counterC": "0.550 0.400 0.250"}
+#: Base inside counter B's cabinets: a Move ending there cannot be grounded.
+BASE_IN_CABINET = "0.333 0.550 0.500"
+
+
+# ---- configuration builder (paper dialect) ----------------------------------------------
+
+
+def problem_file(tmp_path: Path, regions: tuple[str, ...]) -> Path:
+    path = tmp_path / "problem.pddl"
+    path.write_text(
+        f"(define (problem p) (:domain manipulation)\n"
+        f" (:objects {' '.join(regions)} - location redcan - obstacle Tiago - robot)\n"
+        f" (:init (at Tiago counterA) (in redcan counterA) (handEmpty))\n"
+        f" (:goal (in redcan counterB)))\n"
+    )
+    return path
+
+
+def manipulation(kind: str, region: str, grasps: list[tuple[str, str]]) -> str:
+    link = "<Link>arm_7_link</Link>" if kind == "Pick" else ""
+    confs = "".join(f'<Graspconf grasp="{n}">{c}</Graspconf>' for n, c in grasps)
+    return (f'<{kind} robot="Tiago" object="redcan" region="{region}"><Obj>cokecan_2</Obj>'
+            f"{link}<Cont>{CONTROLS / 'tiago_torso_arm_gripper.cntr'}</Cont>"
+            f"<Regioncontrols>{HOME}</Regioncontrols>{confs}</{kind}>")
+
+
+def move(a: str, b: str, to: str | None = None) -> str:
+    return (f'<Move robot="Tiago" region_from="{a}" region_to="{b}">'
+            f"<Cont>{CONTROLS / 'tiago_base.cntr'}</Cont>"
+            f"<Conf>{BASE[a]}</Conf><Conf>{to or BASE[b]}</Conf></Move>")
+
+
+def kitchen_config(tmp_path: Path, *, regions: tuple[str, ...] = ("counterA", "counterB"),
+                   objects: str = "", pick_a: list[tuple[str, str]] | None = None,
+                   moves: list[str] | None = None,
+                   place_b: list[tuple[str, str]] | None = None) -> Path:
+    """A one-can kitchen task with every ground action covered (top grasp everywhere
+    unless overridden)."""
+    top = [("topgrasp", TOP)]
+    actions = [manipulation("Pick", "counterA", pick_a or top),
+               manipulation("Place", "counterB", place_b or top)]
+    actions += [manipulation(kind, r, top) for r in regions for kind in ("Pick", "Place")
+                if (kind, r) not in (("Pick", "counterA"), ("Place", "counterB"))]
+    actions += moves or [move("counterA", "counterB")]
+    problem = problem_file(tmp_path, regions)
+    text = f"""<?xml version="1.0"?>
+<Config>
+  <Problemfiles>
+    <pddldomain name="{KITCHEN_CONFIGS / 'domain.pddl'}"/>
+    <pddlproblem name="{problem}"/>
+    <scene name="{ASSETS_DIR / 'tiago_kitchen' / 'scene.xml'}"/>
+  </Problemfiles>
+  <States><Initial>
+    {objects}
+    <Robot name="Tiago" controlfile="{CONTROLS / 'tiago_base.cntr'}">{BASE['counterA']}</Robot>
+  </Initial></States>
+  <Actions>
+    {chr(10).join(actions)}
+  </Actions>
+</Config>
+"""
+    path = tmp_path / "config.xml"
+    path.write_text(text)
+    return path
+
+
+# ---- the paper's task -------------------------------------------------------------------
+
+
+@pytest.mark.slow
+def test_paper_kitchen_task_solves_and_round_trips(tmp_path: Path) -> None:
+    result = solve(REDCAN, seed=0)
+    assert result.status is TampStatus.SOLVED, result.reason
+    assert [str(a) for a in result.plan or []] == [
+        "(pick Tiago redcan counterA)", "(move Tiago counterA counterB)",
+        "(place Tiago redcan counterB)",
+    ]
+    assert [a.chosen for a in result.actions] == ["topgrasp", "to", "topgrasp"]
+    kinds = [(s.kind, s.object) for s in result.segments]
+    assert kinds == [("transit", None), ("transfer", "cokecan_2"), ("transit", None)]
+    for before, after in zip(result.segments, result.segments[1:], strict=False):
+        np.testing.assert_allclose(before.path[-1], after.path[0])  # state carries over
+    # the can ends on counter B where the top grasp releases it (kitchen_facts.md §6.1)
+    can = result.final_objects["cokecan_2"]
+    assert np.linalg.norm(can.pos[:2] - [-0.935, 0.268]) < 0.03
+    assert abs(can.pos[2] - 0.902) < 0.03
+    assert result.times.total < 30 and result.times.motion_planning > 0
+
+    assert result.task_plan is not None
+    write_taskfile(result.task_plan, tmp_path / "taskfile.xml")
+    back = read_taskfile(tmp_path / "taskfile.xml")
+    assert [(s.kind, s.object, s.link) for s in back.segments] == [
+        (s.kind, s.object, s.link) for s in result.segments
+    ]
+    for a, b in zip(back.segments, result.segments, strict=True):
+        np.testing.assert_allclose(a.path, b.path, atol=1e-9)
+    np.testing.assert_allclose(back.initial_objects["cokecan_2"].pos, [1.17, -0.40, 0.902])
+
+
+def test_same_seed_same_paths() -> None:
+    a, b = solve(REDCAN, seed=3), solve(REDCAN, seed=3)
+    assert a.ok and b.ok
+    for sa, sb in zip(a.segments, b.segments, strict=True):
+        np.testing.assert_array_equal(sa.path, sb.path)
+
+
+# ---- candidates, backtracking, failure --------------------------------------------------
+
+
+def test_blocked_first_grasp_candidate_picks_the_second(tmp_path: Path) -> None:
+    # a grasp with the torso at its lowest drives the fingers through the can and counter
+    low = "0.000" + TOP[5:]
+    config = kitchen_config(tmp_path, pick_a=[("lowgrasp", low), ("topgrasp", TOP)])
+    result = solve(config, seed=0)
+    assert result.ok, result.reason
+    pick = result.actions[0]
+    assert pick.chosen == "topgrasp"
+    assert [c.name for c in pick.candidates] == ["lowgrasp", "topgrasp"]
+    assert pick.candidates[0].outcome.startswith("in collision")
+
+
+def test_geometrically_infeasible_first_plan_backtracks(tmp_path: Path) -> None:
+    regions = ("counterA", "counterB", "counterC")
+    moves = [move("counterA", "counterB", to=BASE_IN_CABINET), move("counterA", "counterC"),
+             move("counterC", "counterB")]
+    config = kitchen_config(tmp_path, regions=regions, moves=moves)
+    result = solve(config, seed=0)
+    assert result.ok, result.reason
+    first, last = result.rounds[0], result.rounds[-1]
+    assert first.failed_action == "(move Tiago counterA counterB)"
+    assert "invalid_goal" in first.reason
+    assert [str(a) for a in result.plan or []] == [
+        "(pick Tiago redcan counterA)", "(move Tiago counterA counterC)",
+        "(move Tiago counterC counterB)", "(place Tiago redcan counterB)",
+    ]
+    assert last.failed_action is None
+    assert np.linalg.norm(result.final_objects["cokecan_2"].pos[:2] - [-0.935, 0.268]) < 0.03
+
+
+def test_infeasible_task_reports_failure(tmp_path: Path) -> None:
+    # a glass stands where the top grasp would put the can down on counter B
+    glass = '<Object name="glass_2">-0.935 0.268 0.902 0 0 0 1</Object>'
+    result = solve(kitchen_config(tmp_path, objects=glass), seed=0)
+    assert result.status is TampStatus.GEOMETRY_FAILED
+    assert result.plan is None and result.segments == [] and result.task_plan is None
+    assert result.rounds[0].failed_action == "(place Tiago redcan counterB)"
+    assert "glass_2" in result.reason and "no other task plan" in result.reason
+    json.dumps(result.to_dict())  # the report serializes
+
+
+# ---- the CLI ----------------------------------------------------------------------------
+
+
+def _solve_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "tamp_mj", "solve", *args],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_solve_refuses_to_overwrite_outdir(tmp_path: Path) -> None:
+    (tmp_path / "keep.txt").write_text("mine")
+    proc = _solve_cli(str(REDCAN), "-o", str(tmp_path))
+    assert proc.returncode == 2
+    assert "--force" in proc.stderr and "Traceback" not in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt"]
+
+
+@pytest.mark.slow
+def test_solve_cli_writes_outputs(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    proc = _solve_cli(str(REDCAN), "-o", str(out), "--seed", "1")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert (out / "plan.txt").read_text().splitlines()[:3] == [
+        "(pick Tiago redcan counterA)", "(move Tiago counterA counterB)",
+        "(place Tiago redcan counterB)",
+    ]
+    report = json.loads((out / "report.json").read_text())
+    assert report["status"] == "solved" and len(report["actions"]) == 3
+    assert set(report["times"]) >= {"task_planning", "grasp_selection", "motion_planning",
+                                     "simplification", "total"}
+    assert len(read_taskfile(out / "taskfile.xml").segments) == 3
