@@ -20,13 +20,17 @@ from tamp_mj.geometry import Pose, quat_conj, quat_mul
 
 if TYPE_CHECKING:
     from tamp_mj.controls import ControlSet
+    from tamp_mj.motion import JointChart
     from tamp_mj.world import World
 
 TOOL_SITE = "gripper_tcp"
 GRIPPER_MAX_OPENING = 0.09  # m, both fingers fully open (2 x 0.045)
+TOP_GRASP_DEPTH = 0.04  # m, tool site below the top of the object in top grasps
+TOP_GRASP_TILT = 0.2  # rad, top-grasp approach tilted away from the robot
 _DAMPING = 0.05
 _MAX_STEP = 0.2  # rad or m per iteration
 _ITERATIONS = 150
+_PATIENCE = 15  # iterations without a 1 % improvement before a start is abandoned
 
 
 def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
@@ -91,11 +95,16 @@ def solve_ik(
     chart = joint_chart(world, control_set, q_init)
     kin = _Kinematics(world)
     rng = np.random.default_rng(seed)
-    x = chart.from_q(q_init)
+    x0 = np.clip(chart.from_q(q_init), chart.lower, chart.upper)
+    kin.tool(chart.to_q(x0))
+    # Dimensions that cannot move the tool (the fingers) keep their q_init values.
+    active = np.any(np.abs(kin.jacobian() @ chart.mix) > 1e-9, axis=0)
+    tol = np.array([position_tol, orientation_tol])
     for attempt in range(restarts + 1):
+        x = x0.copy()
         if attempt:
-            x = rng.uniform(chart.lower, chart.upper)
-        x = _descend(kin, chart, target, x, position_tol, orientation_tol)
+            x[active] = rng.uniform(chart.lower[active], chart.upper[active])
+        x = _descend(kin, chart, target, x, tol)
         if x is None:
             continue
         q = chart.to_q(x)
@@ -104,21 +113,37 @@ def solve_ik(
     return None
 
 
-def _descend(kin, chart, target: Pose, x, position_tol, orientation_tol):
-    """Damped least squares from ``x``; the converged point or None."""
-    x = np.clip(x, chart.lower, chart.upper)
+def _descend(
+    kin: _Kinematics, chart: JointChart, target: Pose, x: np.ndarray, tol: np.ndarray
+) -> np.ndarray | None:
+    """Damped least squares from ``x``: the point reached when within ``tol``, else None.
+
+    It polishes to a tenth of the tolerance when it can, and gives up early on a start
+    that stops improving (a local minimum or a joint limit).
+    """
+    best, since_best, reached = np.inf, 0, None
     for _ in range(_ITERATIONS):
         pos, quat = kin.tool(chart.to_q(x))
         err = np.concatenate([target.pos - pos, _rotation_error(target.quat, quat)])
-        if np.linalg.norm(err[:3]) <= position_tol and np.linalg.norm(err[3:]) <= orientation_tol:
-            return x
+        norms = np.array([np.linalg.norm(err[:3]), np.linalg.norm(err[3:])])
+        if np.all(norms <= tol):
+            reached = x.copy()
+            if np.all(norms <= 0.1 * tol):
+                break
+        score = float(np.max(norms / tol))
+        if score < 0.99 * best:
+            best, since_best = score, 0
+        else:
+            since_best += 1
+            if since_best > _PATIENCE:
+                break
         jac = kin.jacobian() @ chart.mix
         dx = jac.T @ np.linalg.solve(jac @ jac.T + _DAMPING**2 * np.eye(6), err)
         biggest = float(np.max(np.abs(dx)))
         if biggest > _MAX_STEP:
             dx *= _MAX_STEP / biggest
         x = np.clip(x + dx, chart.lower, chart.upper)
-    return None
+    return reached
 
 
 def cylinder_grasps(
@@ -130,45 +155,53 @@ def cylinder_grasps(
     top: bool = True,
     n_top: int = 4,
     facing: Sequence[float] | None = None,
+    top_depth: float = TOP_GRASP_DEPTH,
+    top_tilt: float = TOP_GRASP_TILT,
 ) -> list[Pose]:
-    """Tool-site target poses grasping an upright-ish cylinder at mid-height.
+    """Tool-site target poses for grasping a cylinder (bottom centre ``object_pose``, z = axis).
 
-    ``object_pose`` is the cylinder's bottom centre with z along its axis. Lateral grasps
-    approach horizontally toward the axis from ``n_lateral`` directions, closing axis
-    perpendicular to the axis (tool x along the cylinder axis); top grasps approach along
-    -axis with ``n_top`` closing directions over half a turn (the gripper is symmetric).
-    Order: lateral grasps approaching from within 90 degrees of the direction from
-    ``facing`` (the robot base, world xy) to the object, nearest first; then top grasps;
-    then the remaining lateral ones. Without ``facing`` lateral grasps come in angle order.
-    Returns [] when the cylinder is wider than the open gripper.
+    Lateral grasps put the tool at mid-height on the axis, approaching horizontally from
+    ``n_lateral`` directions, closing axis horizontal (tool x along the cylinder axis).
+    Top grasps approach along -axis with the tool ``top_depth`` below the top (so the
+    fingertips stay clear of the support and the palm clear of the top), ``n_top`` closing
+    directions over half a turn (the gripper is symmetric); with ``facing`` the approach is
+    tilted by ``top_tilt`` away from the robot, as the paper's kitchen top grasp is (a
+    vertical one is out of TIAGo's reach from a counter's edge).
+    Order with ``facing`` (robot base, world xy): lateral grasps approaching within 90 deg
+    of the robot-to-object direction (nearest first), then top grasps, then the other
+    lateral ones. Without it: lateral grasps by angle, then top grasps. [] when the
+    cylinder is wider than the open gripper.
     """
-    if 2.0 * radius > GRIPPER_MAX_OPENING:
+    if 2.0 * radius >= GRIPPER_MAX_OPENING:
         return []
     rot = object_pose.matrix()
     u, v, axis = rot[:, 0], rot[:, 1], rot[:, 2]
-    centre = object_pose.transform_point([0.0, 0.0, 0.5 * height])
-    lateral: list[tuple[float, Pose]] = []
+    middle = object_pose.transform_point([0.0, 0.0, 0.5 * height])
+    toward = None
     if facing is not None:
-        toward = centre[:2] - np.asarray(facing, dtype=float)[:2]
-        toward = toward / max(float(np.linalg.norm(toward)), 1e-12)
+        toward = middle[:2] - np.asarray(facing, dtype=float)[:2]
+        toward = np.array([*toward, 0.0]) / max(float(np.linalg.norm(toward)), 1e-12)
+    lateral: list[tuple[float, Pose]] = []
     for k in range(n_lateral):
         theta = 2.0 * np.pi * k / n_lateral
         approach = -(np.cos(theta) * u + np.sin(theta) * v)
-        closing = np.cross(approach, axis)
-        pose = _tool_pose(centre, approach, closing)
-        score = -float(approach[:2] @ toward) if facing is not None else float(k)
-        lateral.append((score, pose))
+        score = float(k) if toward is None else -float(approach @ toward)
+        lateral.append((score, _tool_pose(middle, approach, np.cross(approach, axis))))
     lateral.sort(key=lambda item: item[0])
     tops: list[Pose] = []
     if top:
+        grip = object_pose.transform_point([0.0, 0.0, max(0.5 * height, height - top_depth)])
+        down = -axis
+        if toward is not None:
+            away = toward - (toward @ axis) * axis
+            down = np.cos(top_tilt) * down + np.sin(top_tilt) * away / np.linalg.norm(away)
         for k in range(n_top):
             phi = np.pi * k / n_top
-            closing = np.cos(phi) * u + np.sin(phi) * v
-            tops.append(_tool_pose(centre, -axis, closing))
-    if facing is None:
-        return [p for _, p in lateral] + tops
-    front = [p for s, p in lateral if s < 0.0]
-    back = [p for s, p in lateral if s >= 0.0]
+            tops.append(_tool_pose(grip, down, np.cos(phi) * u + np.sin(phi) * v))
+    if toward is None:
+        return [pose for _, pose in lateral] + tops
+    front = [pose for score, pose in lateral if score < 0.0]
+    back = [pose for score, pose in lateral if score >= 0.0]
     return front + tops + back
 
 

@@ -17,6 +17,7 @@ import json
 import math
 import time
 from collections.abc import Callable, Mapping
+from contextlib import ExitStack
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -270,15 +271,14 @@ def _name_id(model: mujoco.MjModel, kind: str, name: str) -> int:
 class _Replay:
     """The simulation state of one replay and the primitive phases it is made of."""
 
-    def __init__(self, plan: TaskPlan, settings: SimSettings,
-                 on_step: Callable[[mujoco.MjData], None] | None) -> None:
+    def __init__(self, plan: TaskPlan, settings: SimSettings) -> None:
         import mujoco
 
         from tamp_mj.world import ROBOT_JOINTS
 
         self.mj = mujoco
         self.settings = settings
-        self.on_step = on_step
+        self.on_step: Callable[[mujoco.MjData], None] | None = None
         self.model = model = _load_model(plan.scene, settings)
         self.data = mujoco.MjData(model)
         self.joints = ROBOT_JOINTS
@@ -290,6 +290,7 @@ class _Replay:
         self.amax = np.array([settings.max_acceleration[j] for j in ROBOT_JOINTS])
         kp = model.actuator_gainprm[self.act, 0]
         self.lead = (-model.actuator_biasprm[self.act, 2] + model.dof_damping[self.dadr]) / kp
+        self.finger_open = model.jnt_range[[jids[i] for i in _FINGERS], 1].copy()
         self.tracked = np.ones(len(ROBOT_JOINTS), dtype=bool)
         self.tracked[list(_FINGERS)] = False
         self.objects = _movable_objects(model)
@@ -485,10 +486,7 @@ def predicted_poses(plan: TaskPlan, model: mujoco.MjModel | None = None) -> dict
 
     model = model if model is not None else _load_model(plan.scene, SimSettings())
     data = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, data)
-    poses = {name: Pose(data.xpos[b].copy(), data.xquat[b].copy())
-             for name, b in _movable_objects(model).items()}
-    poses.update(plan.initial_objects)
+    poses = {**_model_poses(model), **plan.initial_objects}
     qadr = model.jnt_qposadr[[_name_id(model, "joint", j) for j in ROBOT_JOINTS]]
 
     def link_pose(link: int, q: np.ndarray) -> Pose:
@@ -502,6 +500,16 @@ def predicted_poses(plan: TaskPlan, model: mujoco.MjModel | None = None) -> dict
             rel = link_pose(link, seg.path[0]).inverse() * poses[seg.object]
             poses[seg.object] = link_pose(link, seg.path[-1]) * rel
     return poses
+
+
+def _model_poses(model: mujoco.MjModel) -> dict[str, Pose]:
+    """Object poses as the scene file places them (for objects a plan does not list)."""
+    import mujoco
+
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    return {name: Pose(data.xpos[b].copy(), data.xquat[b].copy())
+            for name, b in _movable_objects(model).items()}
 
 
 def _movable_objects(model: mujoco.MjModel) -> dict[str, int]:
@@ -541,7 +549,7 @@ def _transfer(rp: _Replay, seg: Segment, path: np.ndarray, link: int) -> tuple[f
     _judge_support(rp, pick_pos, rp.data.xpos[obj].copy())
     rp.data.eq_active[eq] = 0
     rp.carried, rp.slip_ref = None, None
-    rp.move_fingers(path[-1, list(_FINGERS)])
+    rp.move_fingers(rp.finger_open)
     rp.run_for(s.settle_time)
     return max(worst, rp.last_hold[0]), grasped
 
@@ -594,13 +602,13 @@ def _replay(rp: _Replay, plan: TaskPlan,
 def _judge(rp: _Replay, plan: TaskPlan, expected: Mapping[str, Pose] | None,
            actions: list[SegmentResult]) -> tuple[list[ObjectResult], list[str]]:
     s = rp.settings
+    for name in expected or {}:
+        if name not in rp.objects:
+            raise UnknownNameError("object", name, rp.objects)
     predicted = predicted_poses(plan, rp.model)
     predicted.update(expected or {})
     moved = {seg.object for seg in plan.segments if seg.kind == "transfer"}
-    initial = {name: plan.initial_objects.get(name, predicted[name]) for name in rp.objects}
-    if plan.initial_objects.keys() != rp.objects.keys():  # unlisted objects: model default
-        defaults = predicted_poses(TaskPlan(plan.scene, {}, []), rp.model)
-        initial = {n: plan.initial_objects.get(n, defaults[n]) for n in rp.objects}
+    initial = {**_model_poses(rp.model), **plan.initial_objects}
     results, reasons = [], []
     for name, body in rp.objects.items():
         final = rp.body_pose(body)
@@ -631,6 +639,34 @@ def _judge(rp: _Replay, plan: TaskPlan, expected: Mapping[str, Pose] | None,
     return results, reasons
 
 
+class _Film:
+    """Films a replay: a video frame every 1/fps of simulated time, a keyframe per segment."""
+
+    def __init__(self, stack: ExitStack, model: mujoco.MjModel, video: str | Path | None,
+                 keyframes: bool, camera: str, width: int, height: int, fps: int) -> None:
+        from tqdm import tqdm
+
+        from tamp_mj.render import Renderer, VideoWriter
+
+        self.renderer = stack.enter_context(
+            Renderer(model, width=width, height=height, camera=camera))
+        self.fps = fps
+        self.writer = stack.enter_context(VideoWriter(video, fps=fps)) if video else None
+        self.bar = stack.enter_context(tqdm(desc="rendering", unit="frame", leave=False,
+                                            disable=self.writer is None))
+        self.keyframes: list[np.ndarray] | None = [] if keyframes else None
+
+    def on_step(self, data: mujoco.MjData) -> None:
+        # frame k shows the first state at or after k / fps
+        if self.writer is not None and data.time * self.fps + 1e-6 >= self.writer.frames:
+            self.writer.append(self.renderer.render(data))
+            self.bar.update()
+
+    def keyframe(self, data: mujoco.MjData) -> None:
+        if self.keyframes is not None:
+            self.keyframes.append(self.renderer.render(data))
+
+
 def simulate(
     plan: TaskPlan, *, expected: Mapping[str, Pose] | None = None,
     settings: SimSettings | None = None, video: str | Path | None = None,
@@ -641,52 +677,36 @@ def simulate(
 
     ``expected`` overrides the kinematically predicted final pose of the objects it names.
     """
-    from contextlib import ExitStack
-
     settings = settings or SimSettings()
     if not plan.segments:
         raise ConfigError("the plan has no segments")
     wall_start = time.perf_counter()
+    filming = video is not None or keyframes is not None
+    if filming:
+        from tamp_mj.render import gl_backend
+
+        gl_backend()  # choose (and export MUJOCO_GL) before this process imports mujoco
     with ExitStack() as stack:
-        on_step = on_segment_end = None
-        frames: list[np.ndarray] = []
-        rp = _Replay(plan, settings, None)
-        if video is not None or keyframes is not None:
-            from tqdm import tqdm
-
-            from tamp_mj.render import Renderer, VideoWriter
-
-            renderer = stack.enter_context(
-                Renderer(rp.model, width=width, height=height, camera=camera))
-            if video is not None:
-                writer = stack.enter_context(VideoWriter(video, fps=fps))
-                bar = stack.enter_context(tqdm(desc="rendering", unit="frame", leave=False))
-                next_frame = [0.0]
-
-                def on_step(data: mujoco.MjData) -> None:
-                    if data.time + 1e-9 >= next_frame[0]:
-                        writer.append(renderer.render(data))
-                        bar.update()
-                        next_frame[0] += 1.0 / fps
-
-                rp.on_step = on_step
-            if keyframes is not None:
-                def on_segment_end(index: int) -> None:
-                    frames.append(renderer.render(rp.data))
+        rp = _Replay(plan, settings)
+        film = None
+        if filming:
+            film = _Film(stack, rp.model, video, keyframes is not None, camera, width, height,
+                         fps)
+            rp.on_step = film.on_step
         rp.reset(plan)
-        actions = _replay(rp, plan, on_segment_end)
+        actions = _replay(rp, plan, None if film is None else lambda _: film.keyframe(rp.data))
         objects, reasons = _judge(rp, plan, expected, actions)
-        contacts = sorted(rp.events.values(), key=lambda c: (c.time, c.body1, c.body2))
-        for c in contacts:
-            what = "carried " + c.body1 if c.carried else c.body1
-            label = plan.segments[c.segment].action or f"segment {c.segment}"
-            reasons.append(f"unexpected contact {what} - {c.body2} ({c.force:.0f} N at "
-                           f"t={c.time:.2f} s, {label})")
-        if keyframes is not None:
+        if keyframes is not None and film is not None and film.keyframes is not None:
             from tamp_mj.render import write_keyframe_strip
 
             labels = [seg.action or seg.kind for seg in plan.segments]
-            write_keyframe_strip(frames, labels, keyframes)
+            write_keyframe_strip(film.keyframes, labels, keyframes)
+    contacts = sorted(rp.events.values(), key=lambda c: (c.time, c.body1, c.body2))
+    for c in contacts:
+        what = "carried " + c.body1 if c.carried else c.body1
+        label = plan.segments[c.segment].action or f"segment {c.segment}"
+        reasons.append(f"unexpected contact {what} - {c.body2} ({c.force:.0f} N at "
+                       f"t={c.time:.2f} s, {label})")
     slipped = any(a.max_slip is not None and a.max_slip > settings.slip_tolerance
                   for a in actions)
     return ExecutionReport(

@@ -34,7 +34,7 @@ region samples draw from generators seeded with ``(seed, k)``. A seed gives the 
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -47,11 +47,13 @@ from tamp_mj.config import (
     ActionSpec,
     Controls,
     TampConfig,
+    is_stay,
     parse_config,
     resolve_link,
     resolve_object,
     validate_config,
 )
+from tamp_mj.config.validate import quiet
 from tamp_mj.errors import TampError
 from tamp_mj.geometry import Pose, quat_mul, yaw_to_quat
 from tamp_mj.taskfile import Segment, TaskPlan
@@ -66,6 +68,23 @@ DEFAULT_MAX_ROUNDS = 8
 #: Poseregion samples tried per Place (each solved by IK).
 REGION_SAMPLES = 24
 _SAME_CONFIG = 1e-6
+#: Clearance (m) from the scene kept by motions whose ends allow it (see :func:`solve`).
+SAFE_CLEARANCE = 0.02
+#: Tool travel (m) of the straight stretch next to a grasp or place configuration.
+APPROACH_DISTANCE = 0.15
+#: Largest joint change (rad or m) allowed between a grasp configuration and its
+#: offset configuration (a larger one means IK jumped to another arm posture).
+_MAX_OFFSET_JOINT_CHANGE = 0.8
+
+
+def back_off(tool: Pose) -> Pose:
+    """The tool pulled back along its approach axis (tool z)."""
+    return tool * Pose([0.0, 0.0, -APPROACH_DISTANCE], [1.0, 0.0, 0.0, 0.0])
+
+
+def lift(tool: Pose) -> Pose:
+    """The tool raised vertically (lifting what it holds off its support)."""
+    return Pose(tool.pos + np.array([0.0, 0.0, APPROACH_DISTANCE]), tool.quat)
 
 
 class TampStatus(Enum):
@@ -78,7 +97,7 @@ class TampStatus(Enum):
 class StageTimes:
     """Seconds per stage of a solve (summed over all rounds)."""
 
-    scene_loading: float = 0.0
+    validation: float = 0.0        # loading the scene and checking the configuration
     task_planning: float = 0.0
     grasp_selection: float = 0.0   # IK, candidate validity checks, region sampling
     motion_planning: float = 0.0   # plan_motion's plan_time (checks + planner)
@@ -101,20 +120,22 @@ class CandidateReport:
 
 @dataclass(slots=True)
 class MotionReport:
-    purpose: str          # "connect", "approach", "retreat", "move"
+    purpose: str          # "connect", "approach", "approach-final", "retreat-first", ...
     status: str
     planner: str
     rows: int
     checks: int
     plan_time: float
     simplify_time: float
+    clearance: float      # m kept from the scene by the world it was planned in
     message: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         return {
             "purpose": self.purpose, "status": self.status, "planner": self.planner,
             "rows": self.rows, "checks": self.checks, "plan_time": round(self.plan_time, 6),
-            "simplify_time": round(self.simplify_time, 6), "message": self.message,
+            "simplify_time": round(self.simplify_time, 6), "clearance": self.clearance,
+            "message": self.message,
         }
 
 
@@ -159,9 +180,10 @@ class RoundReport:
     actions: list[ActionReport]
 
     def to_dict(self) -> dict[str, Any]:
+        failed = [a.to_dict() for a in self.actions if not a.ok]
         return {
             "plan": self.plan, "failed_action": self.failed_action, "reason": self.reason,
-            "actions": [a.to_dict() for a in self.actions],
+            "failed": failed[0] if failed else None,
         }
 
 
@@ -232,15 +254,19 @@ class _Held:
     link: str
     grasp: str
     relative: Pose  # object in the link frame
+    base_yaw: float  # of the robot when it grasped
 
 
 class _Client:
     """Grounds task plans in one world; owns the world's state while solving."""
 
-    def __init__(self, config: TampConfig, world: World, *, seed: int, planner: str,
-                 time_limit: float, times: StageTimes) -> None:
+    def __init__(self, config: TampConfig, world: World, safe: World | None, *, seed: int,
+                 planner: str, time_limit: float, clearance: float, times: StageTimes) -> None:
         self.config = config
         self.world = world
+        self.safe = safe
+        self.worlds = (world,) if safe is None else (world, safe)
+        self.clearance = clearance
         self.seed = seed
         self.planner = planner
         self.time_limit = time_limit
@@ -264,13 +290,13 @@ class _Client:
 
     def reset(self) -> np.ndarray:
         """Initial state of the configuration: objects placed, nothing held; returns q0."""
-        world = self.world
-        for obj in list(world.attached):
-            world.detach(obj)
-        for name, pose in self.scene_poses.items():
-            world.set_object_pose(name, pose)
-        for obj in self.config.objects:
-            world.set_object_pose(obj.body, obj.pose)
+        for world in self.worlds:
+            for obj in list(world.attached):
+                world.detach(obj)
+            for name, pose in self.scene_poses.items():
+                world.set_object_pose(name, pose)
+            for obj in self.config.objects:
+                world.set_object_pose(obj.body, obj.pose)
         q = self.q_home.copy()
         for robot in self.config.robots:
             # as in Kautham, the joints the control file does not move sit at its offsets
@@ -278,8 +304,25 @@ class _Client:
                 q = self.control_set(robot.control_file).to_config(
                     np.asarray(robot.controls.values)
                 )
-        world.set_config(q)
+        self.set_config(q)
         return q
+
+    def set_config(self, q: np.ndarray) -> None:
+        for world in self.worlds:
+            world.set_config(q)
+
+    def attach(self, obj: str, link: str, q: np.ndarray) -> Pose:
+        """Attach at configuration ``q`` in every world (same relative pose in each)."""
+        self.set_config(q)
+        relative = self.world.attach(obj, link)
+        if self.safe is not None:
+            self.safe.attach(obj, link)
+        return relative
+
+    def detach(self, obj: str, q: np.ndarray) -> None:
+        self.set_config(q)
+        for world in self.worlds:
+            world.detach(obj)
 
     def initial_objects(self) -> dict[str, Pose]:
         poses = dict(self.scene_poses)
@@ -295,18 +338,64 @@ class _Client:
 
     def motion(self, cset: ControlSet, start: np.ndarray, goal: np.ndarray, purpose: str,
                report: ActionReport) -> MotionResult:
+        """Plan in the clearance world when both ends are valid there (paths that keep away
+        from the scene survive tracking errors), else, or when that fails, in the exact one."""
         from tamp_mj.motion import plan_motion
 
-        result = plan_motion(self.world, cset, start, goal, planner=self.planner,
-                             time_limit=self.time_limit, seed=self.next_seed())
-        self.times.motion_planning += result.plan_time
-        self.times.simplification += result.simplify_time
-        report.motions.append(MotionReport(
-            purpose, result.status.value, result.planner,
-            0 if result.path is None else len(result.path), result.checks, result.plan_time,
-            result.simplify_time, result.message,
-        ))
+        worlds = [self.world]
+        if self.safe is not None and self.safe.is_valid(start) and self.safe.is_valid(goal):
+            worlds.insert(0, self.safe)
+        for world in worlds:
+            result = plan_motion(world, cset, start, goal, planner=self.planner,
+                                 time_limit=self.time_limit, seed=self.next_seed())
+            self.times.motion_planning += result.plan_time
+            self.times.simplification += result.simplify_time
+            report.motions.append(MotionReport(
+                purpose, result.status.value, result.planner,
+                0 if result.path is None else len(result.path), result.checks,
+                result.plan_time, result.simplify_time,
+                self.clearance if world is self.safe else 0.0, result.message,
+            ))
+            if result.ok:
+                break
         return result
+
+    def reach(self, cset: ControlSet, q_far: np.ndarray, q_near: np.ndarray,
+              offset: Callable[[Pose], Pose], purpose: str, report: ActionReport,
+              *, outward: bool) -> tuple[np.ndarray | None, str]:
+        """Path between a region configuration (``q_far``) and a grasp or place one
+        (``q_near``), or None and why. It passes through the configuration whose tool pose is
+        ``offset(tool pose at q_near)``, so the stretch next to ``q_near`` is a short straight
+        move of the tool and the rest can keep clear of the scene; without that
+        configuration (no IK solution, no path) it is one plain motion."""
+        q_mid = self.offset_config(cset, q_near, offset)
+        if q_mid is not None:
+            legs = ([(q_near, q_mid, f"{purpose}-first"), (q_mid, q_far, purpose)] if outward
+                    else [(q_far, q_mid, purpose), (q_mid, q_near, f"{purpose}-final")])
+            paths = []
+            for a, b, label in legs:
+                result = self.motion(cset, a, b, label, report)
+                if not result.ok:
+                    break
+                paths.append(result.path)
+            else:
+                return np.vstack([paths[0], paths[1][1:]]), ""
+        a, b = (q_near, q_far) if outward else (q_far, q_near)
+        result = self.motion(cset, a, b, purpose, report)
+        return result.path, "" if result.ok else result.status.value
+
+    def offset_config(self, cset: ControlSet, q: np.ndarray,
+                      offset: Callable[[Pose], Pose]) -> np.ndarray | None:
+        """IK near ``q`` (no restarts: the solution must stay on the same branch)."""
+        from tamp_mj.ik import solve_ik
+
+        t0 = time.perf_counter()
+        target = offset(self.world.tool_pose(q))
+        q_mid = solve_ik(self.world, cset, target, q, seed=self.next_seed(), restarts=0)
+        self.times.grasp_selection += time.perf_counter() - t0
+        if q_mid is None or np.max(np.abs(q_mid - q)) > _MAX_OFFSET_JOINT_CHANGE:
+            return None
+        return q_mid
 
     def connect(self, cset: ControlSet, q: np.ndarray, start: np.ndarray, pieces: list[_Piece],
                 report: ActionReport, held: _Held | None) -> np.ndarray:
@@ -372,8 +461,13 @@ class _Client:
         if spec.grasps:
             return
         tool_in_object = held.relative.inverse() * self.link_to_tool(held.link, q_region)
+        yaws = upright_yaws(float(q_region[2]) - held.base_yaw)
         if spec.pose is not None:
-            yield "pose", "ik-pose", self.ik(cset, spec.pose.pose * tool_in_object, q_region)
+            given = spec.pose.pose
+            for yaw in yaws:
+                pose = Pose(given.pos, quat_mul(yaw_to_quat(yaw), given.quat))
+                yield (_yaw_name("pose", yaw), "ik-pose",
+                       self.ik(cset, pose * tool_in_object, q_region))
         region = spec.pose_region
         if region is None:
             return
@@ -382,9 +476,10 @@ class _Client:
         for i in range(REGION_SAMPLES):
             x = rng.uniform(region.xmin, region.xmax)
             y = rng.uniform(region.ymin, region.ymax)
-            yaw = rng.uniform(-np.pi, np.pi)
+            yaw = yaws[i % len(yaws)]
             pose = Pose([x, y, region.z], quat_mul(yaw_to_quat(yaw), upright))
-            yield f"region{i}", "ik-region", self.ik(cset, pose * tool_in_object, q_region)
+            yield (_yaw_name(f"region{i}", yaw), "ik-region",
+                   self.ik(cset, pose * tool_in_object, q_region))
 
     def first_feasible(self, candidates: Iterator[tuple[str, str, np.ndarray | None]],
                        report: ActionReport) -> Iterator[tuple[str, np.ndarray]]:
@@ -432,20 +527,21 @@ class _Client:
         for name, q_grasp in self.first_feasible(
             self.pick_candidates(spec, cset, obj, q_region), report
         ):
-            approach = self.motion(cset, q_region, q_grasp, "approach", report)
-            if not approach.ok:
-                report.candidates[-1].outcome = f"no path: {approach.status.value}"
+            approach, why = self.reach(cset, q_region, q_grasp, back_off, "approach", report,
+                                       outward=False)
+            if approach is None:
+                report.candidates[-1].outcome = f"no path: {why}"
                 continue
-            self.world.set_config(q_grasp)
-            relative = self.world.attach(obj, link)
-            grasped = _Held(obj, link, name, relative)
-            retreat = self.motion(cset, q_grasp, q_region, "retreat", report)
-            if not retreat.ok:
-                self.world.detach(obj)
-                report.candidates[-1].outcome = f"no retreat path: {retreat.status.value}"
+            relative = self.attach(obj, link, q_grasp)
+            grasped = _Held(obj, link, name, relative, float(q_grasp[2]))
+            retreat, why = self.reach(cset, q_region, q_grasp, lift, "retreat", report,
+                                      outward=True)
+            if retreat is None:
+                self.detach(obj, q_grasp)
+                report.candidates[-1].outcome = f"no retreat path: {why}"
                 continue
-            self.add(pieces, approach.path, None, report.action)
-            self.add(pieces, retreat.path, grasped, report.action)
+            self.add(pieces, approach, None, report.action)
+            self.add(pieces, retreat, grasped, report.action)
             report.chosen = name
             return q_region, grasped
         raise GroundingFailure(_no_candidate(report, "grasp"))
@@ -464,19 +560,20 @@ class _Client:
         for name, q_place in self.first_feasible(
             self.place_candidates(spec, cset, held, q_region), report
         ):
-            approach = self.motion(cset, q_region, q_place, "approach", report)
-            if not approach.ok:
-                report.candidates[-1].outcome = f"no path: {approach.status.value}"
+            approach, why = self.reach(cset, q_region, q_place, lift, "approach", report,
+                                       outward=False)
+            if approach is None:
+                report.candidates[-1].outcome = f"no path: {why}"
                 continue
-            self.world.set_config(q_place)
-            self.world.detach(obj)
-            retreat = self.motion(cset, q_place, q_region, "retreat", report)
-            if not retreat.ok:
-                self.world.attach(obj, held.link)
-                report.candidates[-1].outcome = f"no retreat path: {retreat.status.value}"
+            self.detach(obj, q_place)
+            retreat, why = self.reach(cset, q_region, q_place, back_off, "retreat", report,
+                                      outward=True)
+            if retreat is None:
+                self.attach(obj, held.link, q_place)
+                report.candidates[-1].outcome = f"no retreat path: {why}"
                 continue
-            self.add(pieces, approach.path, held, report.action)
-            self.add(pieces, retreat.path, None, report.action)
+            self.add(pieces, approach, held, report.action)
+            self.add(pieces, retreat, None, report.action)
             report.chosen = name
             report.object_pose = self.world.object_pose(obj).to_xyz_xyzw()
             return q_region, None
@@ -500,7 +597,6 @@ class _Client:
     def ground(self, plan: list[GroundAction]) -> tuple[list[_Piece], RoundReport]:
         """Ground a whole task plan from the initial state."""
         q = self.reset()
-        self.world.set_config(q)
         held: _Held | None = None
         pieces: list[_Piece] = []
         reports: list[ActionReport] = []
@@ -512,13 +608,16 @@ class _Client:
                                   match.spec.source.line if match else None)
             reports.append(report)
             try:
+                if match is None and is_stay(action.name, action.args):
+                    report.ok, report.chosen = True, "stay (no motion)"
+                    continue
                 if match is None:
                     raise GroundingFailure("no element of the configuration grounds it")
                 handler = handlers.get(match.spec.kind)
                 if handler is None:
                     raise GroundingFailure(f"no grounding for {match.spec.kind!r} actions")
                 q, held = handler(match, q, held, pieces, report)
-                self.world.set_config(q)
+                self.set_config(q)
             except GroundingFailure as exc:
                 report.reason = str(exc)
                 return pieces, RoundReport([str(a) for a in plan], label, report.reason,
@@ -551,6 +650,22 @@ def object_cylinder(world: World, obj: str, obj_pose: Pose) -> tuple[Pose, float
     half, g = best
     local = Pose(model.geom_pos[g], model.geom_quat[g]) * Pose([0.0, 0.0, -half], [1, 0, 0, 0])
     return obj_pose * local, float(model.geom_size[g][0]), 2 * half
+
+
+def upright_yaws(turn: float) -> list[float]:
+    """Turns about the vertical tried for a placed object, in order: none (the pose as
+    given), ``turn`` (the robot's own turn since the grasp, which keeps the grasp where
+    it was relative to the robot), then ``turn`` +- 30, 60 ... 180 degrees."""
+    yaws = [0.0]
+    for k in (0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6):
+        yaw = float(np.angle(np.exp(1j * (turn + k * np.pi / 6))))
+        if all(abs(np.angle(np.exp(1j * (yaw - y)))) > 1e-3 for y in yaws):
+            yaws.append(yaw)
+    return yaws
+
+
+def _yaw_name(name: str, yaw: float) -> str:
+    return name if yaw == 0.0 else f"{name}-yaw{np.degrees(yaw):+.0f}"
 
 
 def _no_candidate(report: ActionReport, what: str) -> str:
@@ -587,12 +702,14 @@ def solve(
     planner: str = "RRTConnect",
     time_limit: float = 5.0,
     max_rounds: int = DEFAULT_MAX_ROUNDS,
+    clearance: float = SAFE_CLEARANCE,
 ) -> TampResult:
     """Solve a TAMP configuration: task plan, then ground every action (Algorithm 1).
 
     ``time_limit`` bounds each motion query and the task planner. A configuration given as
     a path is parsed and validated first (:class:`ConfigError` on the first problem).
-    ``world`` reuses a loaded scene (its state is changed).
+    ``world`` reuses a loaded scene (its state is changed). Motions keep ``clearance`` (m)
+    from the scene where their ends allow it (0 plans everything at contact distance).
     """
     from tamp_mj.motion import resolve_planner
     from tamp_mj.task import PlanStatus, parse_domain, parse_problem, plan
@@ -605,13 +722,18 @@ def solve(
     t0 = time.perf_counter()
     loaded = validate_config(config, world=world)  # loads the scene when world is None
     if world is None:
-        times.scene_loading = time.perf_counter() - t0
+        times.validation = time.perf_counter() - t0
         world = loaded
     assert config.domain is not None and config.problem is not None
-    domain = parse_domain(config.domain.path)
-    problem = parse_problem(config.problem.path, domain)
-    client = _Client(config, world, seed=seed, planner=planner, time_limit=time_limit,
-                     times=times)
+    domain = quiet(parse_domain, config.domain.path)
+    problem = quiet(parse_problem, config.problem.path, domain)
+    safe = None
+    if clearance > 0 and config.scene is not None:
+        from tamp_mj.world import World
+
+        safe = World.load(config.scene.path, clearance=clearance)
+    client = _Client(config, world, safe, seed=seed, planner=planner, time_limit=time_limit,
+                     clearance=clearance, times=times)
     forbidden: set[tuple[str, ...]] = set()
     rounds: list[RoundReport] = []
 

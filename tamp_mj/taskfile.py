@@ -204,7 +204,7 @@ class _Reader:
                     values = self.numbers(obj, 7)
                     if np.linalg.norm(values[3:]) < 1e-9:
                         raise self.error("zero quaternion", obj)
-                    objects[name] = Pose.from_xyz_xyzw(values)
+                    objects[name] = Pose.from_xyz_xyzw(values.tolist())
             elif elem.tag in _TAGS:
                 segments.append(self.segment(elem))
             else:

@@ -104,9 +104,15 @@ class Robot:
 
 @dataclass(frozen=True, slots=True)
 class _Ghost:
-    geom_id: int  # in the planning model
-    source_geom: int  # the object geom it mirrors (same id in both models)
-    local: Pose  # pose of that geom in the object's body frame
+    """A jointless child body of a grasping link holding copies of one object's geoms.
+
+    Attaching sets the body's pose in the link frame (``model.body_pos/quat``, read by every
+    ``mj_kinematics``); the geoms keep their pose in it, so the precomputed bounding volumes
+    stay right.
+    """
+
+    body_id: int
+    geom_ids: tuple[int, ...]
 
 
 def _name(model: mujoco.MjModel, obj: mujoco.mjtObj, i: int) -> str:
@@ -137,7 +143,7 @@ class World:
             and pm.body_parentid[pm.jnt_bodyid[j]] == 0
         )
         self._grasp_links = self._find_grasp_links(pm)
-        ghost_names = self._add_ghosts(planning_spec)
+        ghost_bodies = self._add_ghosts(planning_spec)
         try:
             self.model = planning_spec.compile()
         except (ValueError, RuntimeError) as exc:
@@ -158,18 +164,16 @@ class World:
             ]
             for o in self.objects
         }
-        self._ghosts: dict[tuple[str, str], list[_Ghost]] = {
-            (link, obj): [
-                _Ghost(m.geom(n).id, g, Pose(pm.geom_pos[g].copy(), pm.geom_quat[g].copy()))
-                for n, g in zip(names, physics_geoms[obj], strict=True)
-            ]
-            for (link, obj), names in ghost_names.items()
-        }
-        self._ghost_label = {
-            ghost.geom_id: _name(pm, mujoco.mjtObj.mjOBJ_GEOM, ghost.source_geom) or obj
-            for (_, obj), ghosts in self._ghosts.items()
-            for ghost in ghosts
-        }
+        self._ghosts: dict[tuple[str, str], _Ghost] = {}
+        self._ghost_label: dict[int, str] = {}
+        for (link, obj), body_name in ghost_bodies.items():
+            body = m.body(body_name).id
+            geoms = tuple(
+                range(int(m.body_geomadr[body]), int(m.body_geomadr[body] + m.body_geomnum[body]))
+            )
+            self._ghosts[link, obj] = _Ghost(body, geoms)
+            for g, source in zip(geoms, physics_geoms[obj], strict=True):
+                self._ghost_label[g] = _name(pm, mujoco.mjtObj.mjOBJ_GEOM, source) or obj
         self._geom_label = [self._label(g) for g in range(m.ngeom)]
         self._assign_collision_groups(clearance)
 
@@ -191,8 +195,8 @@ class World:
     def load(cls, scene: str | Path, *, clearance: float = 0.0) -> World:
         """Load an MJCF scene; the state starts at keyframe ``home`` if the scene has one.
 
-        ``clearance`` (m) makes the robot (and carried objects) count as colliding when
-        closer than that to anything.
+        ``clearance`` (m) makes the robot count as colliding when closer than that to the
+        scene or an object (self-collision and carried objects against the scene use 0).
         """
         path = Path(scene)
         if not path.is_file():
@@ -263,27 +267,40 @@ class World:
         b = pm.body(obj).id
         return [g for g in range(pm.ngeom) if pm.geom_bodyid[g] == b and self._collides(pm, g)]
 
-    def _add_ghosts(self, spec: mujoco.MjSpec) -> dict[tuple[str, str], list[str]]:
-        """Disabled copies of every object's collision geoms on every grasping link."""
+    def _add_ghosts(self, spec: mujoco.MjSpec) -> dict[tuple[str, str], str]:
+        """A disabled ghost body per (grasping link, object); returns their names.
+
+        The ghost may touch nothing below the link (the fingers holding it); the link itself
+        is its parent, which MuJoCo filters anyway.
+        """
         pm = self.physics_model
-        names: dict[tuple[str, str], list[str]] = {}
+        bodies: dict[tuple[str, str], str] = {}
         for link, objs in self._grasp_links.items():
-            body = spec.body(link)
+            link_id = pm.body(link).id
+            gripper = [
+                _name(pm, mujoco.mjtObj.mjOBJ_BODY, b)
+                for b in range(pm.nbody)
+                if b != link_id and self._in_subtree(pm, b, link_id)
+            ]
             for obj in objs:
-                for k, g in enumerate(self._physics_object_geoms(obj)):
-                    name = f"ghost:{link}:{obj}:{k}"
+                name = f"ghost:{link}:{obj}"
+                body = spec.body(link).add_body(name=name)
+                for g in self._physics_object_geoms(obj):
                     body.add_geom(
-                        name=name,
                         type=mujoco.mjtGeom(int(pm.geom_type[g])),
                         size=pm.geom_size[g].copy(),
+                        pos=pm.geom_pos[g].copy(),
+                        quat=pm.geom_quat[g].copy(),
                         contype=0,
                         conaffinity=0,
                         mass=0.0,
                         group=5,
                         rgba=[0, 0, 0, 0],
                     )
-                    names.setdefault((link, obj), []).append(name)
-        return names
+                for finger in gripper:
+                    spec.add_exclude(bodyname1=name, bodyname2=finger)
+                bodies[link, obj] = name
+        return bodies
 
     def _label(self, g: int) -> str:
         """Name used in collision reports: the geom's, else its body's; ghosts say the object."""
@@ -314,11 +331,21 @@ class World:
             self._group[g] = group
             m.geom_contype[g] = group
             m.geom_conaffinity[g] = _AFFINITY[group] if group else 0
-            m.geom_margin[g] = clearance if group in (_ARM, _BODY) else 0.0
+            # MuJoCo uses the larger margin of a pair: putting the clearance on the robot's
+            # surroundings keeps it off the robot's (tight) self-pairs.
+            m.geom_margin[g] = clearance if group in (_STATIC, _FLOOR, _OBJECT) else 0.0
             m.geom_gap[g] = 0.0
-        for ghosts in self._ghosts.values():
-            for ghost in ghosts:
-                m.geom_margin[ghost.geom_id] = clearance
+        for b in range(m.nbody):
+            self._refresh_body_bits(b)
+
+    def _refresh_body_bits(self, body: int) -> None:
+        """MuJoCo's broadphase filters bodies by the OR of their geoms' bits, cached at
+        compile time; after changing geom bits the cache must follow."""
+        m = self.model
+        first, count = int(m.body_geomadr[body]), int(m.body_geomnum[body])
+        geoms = slice(first, first + count) if count else slice(0, 0)
+        m.body_contype[body] = int(np.bitwise_or.reduce(m.geom_contype[geoms], initial=0))
+        m.body_conaffinity[body] = int(np.bitwise_or.reduce(m.geom_conaffinity[geoms], initial=0))
 
     # ----------------------------------------------------------------------- state
 
@@ -405,19 +432,17 @@ class World:
         mujoco.mj_collision(self.model, d)
         if d.ncon == 0:
             return True
-        return bool(self._attached) and not self._blocking_contacts(d)
+        return bool(self._attached) and not self._blocking_contacts(d).size
 
-    def _blocking_contacts(self, d: mujoco.MjData) -> list[int]:
+    def _blocking_contacts(self, d: mujoco.MjData) -> np.ndarray:
         """Indices of contacts that are not an attached object resting on the static scene."""
-        group = self._group
-        out = []
-        for i in range(d.ncon):
-            c = d.contact[i]
-            pair = group[c.geom1] | group[c.geom2]
-            resting = pair in (_GHOST | _STATIC, _GHOST | _FLOOR) and c.dist > -RESTING_TOLERANCE
-            if not resting:
-                out.append(i)
-        return out
+        n = d.ncon
+        geoms = d.contact.geom[:n]
+        pair = self._group[geoms[:, 0]] | self._group[geoms[:, 1]]
+        resting = ((pair == _GHOST | _STATIC) | (pair == _GHOST | _FLOOR)) & (
+            d.contact.dist[:n] > -RESTING_TOLERANCE
+        )
+        return np.flatnonzero(~resting)
 
     def collisions(self, q: Sequence[float] | np.ndarray) -> list[tuple[str, str]]:
         """Named pairs (geom name, or body name for unnamed geoms) in contact at ``q``."""
@@ -443,21 +468,22 @@ class World:
             raise UnknownNameError("grasping link", link, self._grasp_links)
         if obj in self._attached:
             raise ModelError(f"object {obj!r} is already attached to {self._attached[obj].link}")
-        ghosts = self._ghosts.get((link, obj))
-        if not ghosts:
+        ghost = self._ghosts.get((link, obj))
+        if ghost is None:
             raise UnknownNameError(f"object for link {link}", obj, self._grasp_links[link])
         relative = self.link_pose(link).inverse() * self.object_pose(obj)
         m = self.model
-        for ghost in ghosts:
-            pose = relative * ghost.local
-            m.geom_pos[ghost.geom_id] = pose.pos
-            m.geom_quat[ghost.geom_id] = pose.quat
-            m.geom_contype[ghost.geom_id] = _GHOST
-            m.geom_conaffinity[ghost.geom_id] = _AFFINITY[_GHOST]
-            self._group[ghost.geom_id] = _GHOST
+        m.body_pos[ghost.body_id] = relative.pos
+        m.body_quat[ghost.body_id] = relative.quat
+        for g in ghost.geom_ids:
+            m.geom_contype[g] = _GHOST
+            m.geom_conaffinity[g] = _AFFINITY[_GHOST]
+            self._group[g] = _GHOST
         for g in self._object_geoms[obj]:
             m.geom_contype[g] = 0
             m.geom_conaffinity[g] = 0
+        self._refresh_body_bits(ghost.body_id)
+        self._refresh_body_bits(self._object_body[obj])
         self._attached[obj] = Attachment(link, relative)
         return relative
 
@@ -469,13 +495,15 @@ class World:
             raise ModelError(f"object {obj!r} is not attached")
         pose = self.object_pose(obj)
         m = self.model
-        for ghost in self._ghosts[att.link, obj]:
-            m.geom_contype[ghost.geom_id] = 0
-            m.geom_conaffinity[ghost.geom_id] = 0
-            self._group[ghost.geom_id] = 0
+        for g in self._ghosts[att.link, obj].geom_ids:
+            m.geom_contype[g] = 0
+            m.geom_conaffinity[g] = 0
+            self._group[g] = 0
         for g in self._object_geoms[obj]:
             m.geom_contype[g] = _OBJECT
             m.geom_conaffinity[g] = _AFFINITY[_OBJECT]
+        self._refresh_body_bits(self._ghosts[att.link, obj].body_id)
+        self._refresh_body_bits(self._object_body[obj])
         del self._attached[obj]
         self.set_object_pose(obj, pose)
 

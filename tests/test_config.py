@@ -121,7 +121,7 @@ def test_warehouse_check_reports_the_missing_scene(tmp_path: Path) -> None:
     assert scene.line == 6 and scene.element == "kautham"
     assert "tiago_warehouse_counterABC.xml" in str(scene)
     # the config grounds only 4 of the moves the task planner may produce
-    assert any("(move TIAGO counterA counterC)" in str(p) for p in problems)
+    assert any("(move Tiago counterA counterC)" in str(p) for p in problems)
 
 
 def test_orientation_override_and_attribute_order(tmp_path: Path) -> None:

@@ -16,6 +16,8 @@ import numpy as np
 import pytest
 
 from tamp_mj.errors import UnknownNameError
+from tamp_mj.geometry import Pose
+from tamp_mj.ik import solve_ik
 from tamp_mj.motion import MotionStatus, plan_motion
 
 N_JOINTS = 15
@@ -226,3 +228,86 @@ def test_same_seed_same_path_across_processes_without_leak_warnings() -> None:
     assert "leaked" not in out.stderr and "Error" not in out.stderr
     here = _stand_in_path(7)
     assert out.stdout.split() == [str(here.shape[0]), repr(float(here.sum()))]
+
+
+def test_yaw_goal_at_exactly_pi_is_inside_the_space() -> None:
+    world = DiscWorld()
+    start, goal = config(-0.5, -0.3, 0.0), config(0.5, -0.3, np.pi)
+    result = plan_motion(world, BASE, start, goal)
+    assert_good_path(world, result, start, goal, 0.05)
+
+
+# ----------------------------------------------------------------------------- kitchen
+
+TOP_GRASP_ARM = (0.315, 1.3744, 0.9045, -0.3691, 1.1742, 1.3614, -1.1027, 0.0)  # §6.1
+
+
+@pytest.fixture(scope="module")
+def kitchen():
+    from tamp_mj.controls import shipped_control_set
+    from tamp_mj.paths import KITCHEN_SCENE
+    from tamp_mj.world import World
+
+    world = World.load(KITCHEN_SCENE)
+    base = shipped_control_set("tiago_base", world.robot)
+    arm = shipped_control_set("tiago_torso_arm_gripper", world.robot)
+    home = world.config()
+    top = home.copy()
+    top[3:11] = TOP_GRASP_ARM
+    return SimpleNamespace(world=world, base=base, arm=arm, home=home, top=top)
+
+
+def test_kitchen_base_move_counter_a_to_b(kitchen) -> None:
+    goal = kitchen.home.copy()
+    goal[:3] = -0.15, 0.30, np.pi
+    result = plan_motion(kitchen.world, kitchen.base, kitchen.home, goal, max_step=0.05)
+    assert_good_path(kitchen.world, result, kitchen.home, goal, 0.05)
+    assert result.planner == "RRTConnect"  # the straight line crosses the kitchen's U
+
+
+def test_kitchen_arm_to_top_grasp_same_seed_same_path(kitchen) -> None:
+    runs = [
+        plan_motion(kitchen.world, kitchen.arm, kitchen.home, kitchen.top, seed=3, direct=False)
+        for _ in range(2)
+    ]
+    assert_good_path(kitchen.world, runs[0], kitchen.home, kitchen.top, 0.05)
+    assert np.array_equal(runs[0].path, runs[1].path)
+    assert np.all(runs[0].path[:, :3] == kitchen.home[:3])  # the base never moves
+
+
+def test_kitchen_invalid_start_names_the_counter(kitchen) -> None:
+    inside = kitchen.home.copy()
+    inside[1] = -0.5  # base inside counter A's cabinet
+    result = plan_motion(kitchen.world, kitchen.base, inside, kitchen.home)
+    assert result.status is MotionStatus.INVALID_START
+    assert "counter_a" in result.message
+
+
+def test_kitchen_transfer_carries_the_can(kitchen) -> None:
+    from tamp_mj.controls import shipped_control_set
+    from tamp_mj.paths import KITCHEN_SCENE
+    from tamp_mj.world import World
+
+    world = World.load(KITCHEN_SCENE)
+    arm = shipped_control_set("tiago_torso_arm_gripper", world.robot)
+    world.set_config(kitchen.top)
+    relative = world.attach("cokecan_2")
+    start_can = world.object_pose("cokecan_2")
+    # Tucked home is free for the bare robot, but the carried can would hit the torso.
+    assert kitchen.world.is_valid(kitchen.home)
+    blocked = plan_motion(world, arm, kitchen.top, kitchen.home)
+    assert blocked.status is MotionStatus.INVALID_GOAL
+    assert "cokecan_2_geom" in blocked.message and "torso" in blocked.message
+    grasp_tool = world.tool_pose(kitchen.top)
+    carry = solve_ik(world, arm, Pose(grasp_tool.pos + [0, -0.2, 0.15], grasp_tool.quat),
+                     kitchen.top)
+    assert carry is not None
+    result = plan_motion(world, arm, kitchen.top, carry, seed=1, direct=False)
+    assert_good_path(world, result, kitchen.top, carry, 0.05)
+    for q in result.path[:: max(1, len(result.path) // 10)]:
+        world.set_config(q)
+        carried = world.link_pose("arm_7_link").inverse() * world.object_pose("cokecan_2")
+        assert carried.distance(relative)[0] < 1e-9
+    world.set_config(result.path[-1])
+    assert np.linalg.norm(world.object_pose("cokecan_2").pos - start_can.pos) > 0.1
+    world.detach("cokecan_2")

@@ -16,12 +16,12 @@ from tamp_mj.taskfile import read_taskfile, write_taskfile
 
 REDCAN = KITCHEN_CONFIGS / "tampconfig_redcan.xml"
 CONTROLS = ASSETS_DIR / "tiago_kitchen" / "controls"
-HOME = "0.200 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000"
+HOME = "0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000"
 TOP = "0.900 0.500 0.930 0.620 0.570 0.825 0.110 0.500 1.000"
 #: Base controls (x, y, rz) of the regions (kitchen_facts.md §3); C is an open spot
 #: between the counters, used as a detour.
 BASE = {"counterA": "0.700 0.300 0.250", "counterB": "0.475 0.550 0.500",
-        "counterC": "0.550 0.400 0.250"}
+        "counterC": "0.550 0.300 0.250"}
 #: Base inside counter B's cabinets: a Move ending there cannot be grounded.
 BASE_IN_CABINET = "0.333 0.550 0.500"
 

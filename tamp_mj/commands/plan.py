@@ -1,15 +1,53 @@
-"""`tamp-mj plan` (filled in by its issue)."""
+"""`tamp-mj plan DOMAIN PROBLEM`: solve a PDDL task with the FF planner, print the plan.
+
+Exit codes: 0 plan found, 1 no plan (unsolvable, time or memory limit), 2 bad input.
+The planner is imported inside :func:`run` so that building the CLI stays cheap.
+"""
 
 from __future__ import annotations
 
 import argparse
-
-from tamp_mj.errors import TampError
+import sys
+from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("inputs", nargs="*")
+    parser.add_argument("domain", type=Path, help="PDDL domain file")
+    parser.add_argument("problem", type=Path, help="PDDL problem file")
+    parser.add_argument("--time-limit", type=float, default=None, metavar="S",
+                        help="give up after S seconds (grounding + search)")
+    parser.add_argument("-o", "--output", type=Path, default=None, metavar="PLANFILE",
+                        help="also write the plan (IPC format) to PLANFILE")
+    parser.add_argument("--force", action="store_true", help="overwrite an existing PLANFILE")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise TampError("'plan' is not implemented yet")
+    import time
+    import warnings
+
+    from tamp_mj.errors import OutputExistsError
+    from tamp_mj.task import PddlWarning, parse_domain, parse_problem, plan
+
+    if args.output is not None and args.output.exists() and not args.force:
+        raise OutputExistsError(f"{args.output} exists; use --force to overwrite it")
+    t0 = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PddlWarning)
+        domain = parse_domain(args.domain)
+        problem = parse_problem(args.problem, domain)
+    for w in caught:
+        print(f"warning: {w.message}", file=sys.stderr)
+    parse_time = time.perf_counter() - t0
+    result = plan(domain, problem, time_limit=args.time_limit)
+    s = result.stats
+    if result.plan is not None:
+        text = "".join(f"{step}\n" for step in result.plan)
+        sys.stdout.write(text)
+        if args.output is not None:
+            args.output.write_text(text, encoding="utf-8")
+    print(f"; status: {result.status.value} ({result.reason})")
+    print(f"; parse: {parse_time:.3f} s")
+    print(f"; ground: {s.ground_time:.3f} s ({s.facts} facts, {s.actions} actions)")
+    print(f"; search: {s.search_time:.3f} s ({s.search})")
+    print(f"; expanded: {s.expanded}, evaluated: {s.evaluated}")
+    return 0 if result.solved else 1

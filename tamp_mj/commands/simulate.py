@@ -1,15 +1,64 @@
-"""`tamp-mj simulate` (filled in by its issue)."""
+"""`tamp-mj simulate`: replay a task file under MuJoCo dynamics, check it, optionally film it.
+
+Exit status: 0 when the execution check passes, 1 when it fails, 2 for bad input.
+MuJoCo is imported only inside :func:`run`.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import sys
+from pathlib import Path
 
-from tamp_mj.errors import TampError
+from tamp_mj.errors import OutputExistsError, TampError
+from tamp_mj.paths import KITCHEN_SCENE
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("inputs", nargs="*")
+    parser.add_argument("taskfile", type=Path, help="task file (Kautham <Task> format)")
+    parser.add_argument("--scene", type=Path, default=None,
+                        help="MJCF scene (default: the task file's scene if it exists, "
+                             f"else the shipped kitchen {KITCHEN_SCENE.name})")
+    parser.add_argument("--video", type=Path, help="write a clip (.mp4 or .gif)")
+    parser.add_argument("--keyframes", type=Path, help="write a keyframe strip (.png)")
+    parser.add_argument("--camera", default="overview", help="camera name (overview, follow)")
+    parser.add_argument("--width", type=int, default=640)
+    parser.add_argument("--height", type=int, default=480)
+    parser.add_argument("--fps", type=int, default=30)
+    parser.add_argument("--report", type=Path, help="write the execution report as JSON")
+    parser.add_argument("--force", action="store_true", help="overwrite existing outputs")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise TampError("'simulate' is not implemented yet")
+    from tamp_mj.sim import simulate
+    from tamp_mj.taskfile import read_taskfile
+
+    outputs = [p for p in (args.video, args.keyframes, args.report) if p is not None]
+    for path in outputs:
+        if path.exists() and not args.force:
+            raise OutputExistsError(f"{path} exists (use --force to overwrite)")
+        if not path.parent.is_dir():
+            raise TampError(f"cannot write {path}: no directory {path.parent}")
+    if not (args.width > 0 and args.height > 0 and args.fps > 0):
+        raise TampError("--width, --height and --fps must be positive")
+    plan = read_taskfile(args.taskfile)
+    scene = args.scene
+    if scene is None:
+        scene = plan.scene if plan.scene.is_file() else KITCHEN_SCENE
+        if scene != plan.scene:
+            print(f"note: task scene {plan.scene} not found; using {scene}", file=sys.stderr)
+    plan = dataclasses.replace(plan, scene=scene)
+    report = simulate(plan, video=args.video, keyframes=args.keyframes, camera=args.camera,
+                      width=args.width, height=args.height, fps=args.fps)
+    if args.report is not None:
+        report.to_json(args.report)
+    verdict = "success" if report.success else "FAILED"
+    print(f"execution check: {verdict} ({report.sim_time:.1f} s simulated in "
+          f"{report.wall_time:.1f} s, {len(report.actions)} segments)")
+    for reason in report.reasons:
+        print(f"  - {reason}")
+    for obj in report.objects:
+        if obj.moved:
+            print(f"  {obj.name}: {obj.position_error * 100:.2f} cm from its planned place pose")
+    return 0 if report.success else 1

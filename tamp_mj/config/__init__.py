@@ -54,6 +54,7 @@ from tamp_mj.config.reader import parse_config
 from tamp_mj.config.validate import (
     DEFAULT_LINK,
     check_config,
+    is_stay,
     load_config,
     resolve_link,
     resolve_object,
@@ -80,6 +81,7 @@ __all__ = [
     "Source",
     "TampConfig",
     "check_config",
+    "is_stay",
     "load_config",
     "parse_config",
     "resolve_link",

@@ -8,7 +8,8 @@ file, line and element, with the valid choices where there is a finite set of th
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import warnings
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -24,6 +25,18 @@ if TYPE_CHECKING:
 #: The link objects attach to when a Pick names none.
 DEFAULT_LINK = "arm_7_link"
 _CONTROL_TOLERANCE = 1e-9
+
+
+def quiet(parse: Callable[..., Any], *args: Any) -> Any:
+    """Run a PDDL parser without printing its warnings (they stay in ``.warnings``)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return parse(*args)
+
+
+def is_stay(name: str, args: tuple[str, ...] | list[str]) -> bool:
+    """A move whose two regions are the same (the paper's domain allows it): no motion."""
+    return name.lower() == "move" and len(args) == 3 and args[1].lower() == args[2].lower()
 
 
 def robot_links(world: World) -> tuple[str, ...]:
@@ -100,7 +113,7 @@ class _Checker:
             return True
         hint = "paths are relative to the configuration file"
         if self.config.directory is not None:
-            hint += f" (the Kautham <directory> {self.config.directory!r} is not used)"
+            hint += f"; the Kautham <directory> {self.config.directory!r} is not used"
         self.add(ref.source.error(f"{what} not found: {ref.path} ({hint})"))
         return False
 
@@ -114,7 +127,7 @@ class _Checker:
             return
         assert cfg.domain is not None
         try:
-            self.domain = parse_domain(cfg.domain.path)
+            self.domain = quiet(parse_domain, cfg.domain.path)
         except PositionedError as exc:
             self.add(exc)
             return
@@ -122,7 +135,7 @@ class _Checker:
             return
         assert cfg.problem is not None
         try:
-            self.problem = parse_problem(cfg.problem.path, self.domain)
+            self.problem = quiet(parse_problem, cfg.problem.path, self.domain)
         except PositionedError as exc:
             self.add(exc)
 
@@ -190,6 +203,8 @@ class _Checker:
             self.add(self.config.source.error(f"cannot ground the PDDL task: {exc}"))
             return
         for action in ground:
+            if is_stay(action.name, action.args):
+                continue  # a move to where the robot is: grounded as no motion
             if self.config.find_action(action.name, action.args) is None:
                 self.add(self.config.actions_source.error(
                     f"no element grounds the ground action {action} that the task planner can "

@@ -127,9 +127,12 @@ def joint_chart(world: World, control_set: ControlSet, q_ref: np.ndarray) -> Joi
     lead: list[int] = []
     followers: list[int] = []
     for k in range(len(c_ref)):
+        # Two interior control values a quarter apart: no clamping, and a wrapped joint
+        # (yaw = 2 pi c, returned wrapped) moves by a quarter turn, not a full one.
         c_lo, c_hi = c_ref.copy(), c_ref.copy()
-        c_lo[k], c_hi[k] = 0.0, 1.0
+        c_lo[k], c_hi[k] = 0.25, 0.5
         dq = control_set.to_config(c_hi, q_ref) - control_set.to_config(c_lo, q_ref)
+        dq[wrapped_all] = (dq[wrapped_all] + np.pi) % (2 * np.pi) - np.pi
         moved = np.flatnonzero(np.abs(dq) > 1e-12)
         if len(moved) == 0:
             continue

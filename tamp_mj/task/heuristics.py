@@ -7,7 +7,7 @@ first operator that reached it (an achiever at the previous layer); the relaxed 
 the set of achievers needed for the goals, traced backwards.  Helpful actions are, as in
 FF, the operators applicable in the state that add a relaxed-plan subgoal of layer 1.
 The applicable operators come out of the first layer for free and drive successor
-generation.
+generation.  Added-goal deletion (FF's EHC pruning, sec. 4.3) is optional per call.
 """
 
 from __future__ import annotations
@@ -22,11 +22,12 @@ INF = 1 << 60
 Evaluation = tuple[int, list[int], list[int]]
 
 
-def make_hff(task: Task) -> Callable[[frozenset[int]], Evaluation]:
+def make_hff(task: Task) -> Callable[..., Evaluation]:
     """The evaluation function of ``task``; locals are bound once for speed."""
     n = len(task.facts)
     pre_of = task.pre_of
     adders = task.adders
+    delete = task.delete
     pre = task.pre
     add = [tuple(sorted(a)) for a in task.add]
     add_sets = task.add
@@ -38,7 +39,9 @@ def make_hff(task: Task) -> Callable[[frozenset[int]], Evaluation]:
         is_goal[g] = True
     blank: list[int] = [-1] * n
 
-    def evaluate(state: frozenset[int]) -> Evaluation:
+    def evaluate(state: frozenset[int], achieved: frozenset[int] | None = None) -> Evaluation:
+        """h_FF of ``state``; with ``achieved`` (goals the last step added), FF's added-goal
+        deletion: INF when the relaxed plan deletes one of them."""
         remaining = 0
         for g in goal:
             if g not in state:
@@ -111,6 +114,8 @@ def make_hff(task: Task) -> Callable[[frozenset[int]], Evaluation]:
                             if not d:
                                 break
                 h += 1
+                if achieved and not achieved.isdisjoint(delete[best]):
+                    return INF, [], applicable
                 for p in pre[best]:
                     lp = level[p]
                     if lp and p not in marked and p * stride + below not in true_at:

@@ -57,11 +57,12 @@ def _path(parent: dict[State, tuple[State, int] | None], s: State) -> list[int]:
     return ops
 
 
-def enforced_hill_climbing(task: Task, evaluate: Callable[[State], Evaluation],
+def enforced_hill_climbing(task: Task, evaluate: Callable[..., Evaluation],
                            deadline: Deadline, stats: SearchStats) -> list[int] | None:
     """FF's EHC; None when a plateau search through helpful actions finds no better state."""
     delete, add = task.delete, task.add
     cache: dict[State, tuple[int, list[int]]] = {}
+    goal = task.goal
     s = task.init
     h, helpful, _ = evaluate(s)
     stats.evaluated += 1
@@ -84,7 +85,7 @@ def enforced_hill_climbing(task: Task, evaluate: Callable[[State], Evaluation],
                 hit = cache.get(nxt)
                 if hit is None:
                     deadline.check()
-                    hn, hh, _ = evaluate(nxt)
+                    hn, hh, _ = evaluate(nxt, goal & add[o])
                     stats.evaluated += 1
                     hit = cache[nxt] = (hn, hh)
                 hn, hh = hit
@@ -100,7 +101,7 @@ def enforced_hill_climbing(task: Task, evaluate: Callable[[State], Evaluation],
     return plan
 
 
-def best_first(task: Task, evaluate: Callable[[State], Evaluation], deadline: Deadline,
+def best_first(task: Task, evaluate: Callable[..., Evaluation], deadline: Deadline,
                stats: SearchStats, weight: float = 5.0) -> list[int] | None:
     """Weighted A* (f = g + weight·h) with duplicate detection; None when exhausted."""
     delete, add = task.delete, task.add

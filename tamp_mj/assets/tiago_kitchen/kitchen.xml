@@ -12,6 +12,8 @@
 -->
 <mujoco model="kitchen">
   <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.85 0.88 0.92"
+             rgb2="0.45 0.5 0.55" width="256" height="256"/>
     <texture name="floor_tex" type="2d" builtin="checker" rgb1="0.62 0.58 0.52"
              rgb2="0.52 0.48 0.43" width="512" height="512"/>
     <material name="floor" texture="floor_tex" texrepeat="12 12" reflectance="0.05"/>
@@ -52,8 +54,8 @@
            castshadow="false"/>
     <light name="lamp_b" pos="-0.9 0.3 2.6" dir="0 0 -1" diffuse="0.35 0.35 0.33"
            castshadow="false"/>
-    <camera name="overview" pos="0.2 -3.6 2.7"
-            xyaxes="0.9997 0.0260 0 -0.0120 0.4607 0.8875" fovy="60"/>
+    <camera name="overview" pos="0.9 -3.3 3.2"
+            xyaxes="0.9806 0.1961 0 -0.1183 0.5916 0.7975" fovy="60"/>
 
     <geom name="floor" class="floor" size="3 3 0.05"/>
 

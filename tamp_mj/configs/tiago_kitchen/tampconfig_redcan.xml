@@ -16,13 +16,15 @@
     </Initial>
   </States>
   <Actions>
-    <!-- torso, arm_1 .. arm_7, gripper -->
+    <!-- Arm controls: torso, arm_1 .. arm_7, gripper (1 = open). Region configuration:
+         Kautham's HomeControls with the torso at 0.300 instead of 0.200 (with our collision
+         geometry the can held at that home touches the torso). Top grasp: kitchen_facts §6.1. -->
     <Pick robot="Tiago" object="redcan" region="counterA">
       <Obj>cokecan_2</Obj>
       <Rob>tiago</Rob>
       <Link>arm_7_link</Link>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
-      <Regioncontrols>0.200 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
+      <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
       <Graspconf grasp="topgrasp">0.900 0.500 0.930 0.620 0.570 0.825 0.110 0.500 1.000</Graspconf>
     </Pick>
     <Move robot="Tiago" region_from="counterA" region_to="counterB">
@@ -35,7 +37,7 @@
       <Obj>cokecan_2</Obj>
       <Rob>tiago</Rob>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
-      <Regioncontrols>0.200 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
+      <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
       <Graspconf grasp="topgrasp">0.900 0.500 0.930 0.620 0.570 0.825 0.110 0.500 1.000</Graspconf>
     </Place>
     <!-- The task planner may also consider taking the can back: the same top grasp
@@ -45,14 +47,14 @@
       <Rob>tiago</Rob>
       <Link>arm_7_link</Link>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
-      <Regioncontrols>0.200 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
+      <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
       <Graspconf grasp="topgrasp">0.900 0.500 0.930 0.620 0.570 0.825 0.110 0.500 1.000</Graspconf>
     </Pick>
     <Place robot="Tiago" object="redcan" region="counterA">
       <Obj>cokecan_2</Obj>
       <Rob>tiago</Rob>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
-      <Regioncontrols>0.200 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
+      <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
       <Graspconf grasp="topgrasp">0.900 0.500 0.930 0.620 0.570 0.825 0.110 0.500 1.000</Graspconf>
     </Place>
   </Actions>

@@ -1,0 +1,82 @@
+"""Benchmark: collision checks per second through ``World.is_valid`` vs a bare MuJoCo loop.
+
+Two state sets on the shipped kitchen: random torso + arm states with the base at counter A
+(the pick/place motions) and random base poses (x, y, yaw over the whole kitchen, arm at
+home). The bare loop writes qpos and calls ``mj_kinematics`` + ``mj_collision`` on the same
+planning model, i.e. the floor any Python API over MuJoCo has. Target (issue 4): >= 80,000
+arm checks/s through the API, API overhead under 40 %. Best of ``--repeats`` interleaved
+runs (the machine is shared, so single runs are noisy).
+
+    .venv/bin/python benchmarks/collision.py [--states 20000] [--repeats 3] [--seed 0]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+
+from tamp_mj.paths import KITCHEN_SCENE
+from tamp_mj.world import World
+
+
+def _rate(check: Callable[[np.ndarray], object], states: np.ndarray) -> float:
+    t0 = time.perf_counter()
+    for q in states:
+        check(q)
+    return len(states) / (time.perf_counter() - t0)
+
+
+def _bare_loop(world: World) -> Callable[[np.ndarray], object]:
+    model, data = world.model, mujoco.MjData(world.model)
+    adr = world.robot.qpos_adr
+    sel = slice(int(adr[0]), int(adr[-1]) + 1)
+    kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
+
+    def check(q: np.ndarray) -> bool:
+        data.qpos[sel] = q
+        kinematics(model, data)
+        collision(model, data)
+        return data.ncon == 0
+
+    return check
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--states", type=int, default=20000)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+
+    world = World.load(KITCHEN_SCENE)
+    rng = np.random.default_rng(args.seed)
+    lo, hi = world.robot.lower, world.robot.upper
+    home = world.config()
+    arm = np.tile(home, (args.states, 1))
+    arm[:, 3:11] = rng.uniform(lo[3:11], hi[3:11], (args.states, 8))
+    base = np.tile(home, (args.states, 1))
+    base[:, 0:3] = rng.uniform(lo[0:3], hi[0:3], (args.states, 3))
+    bare = _bare_loop(world)
+
+    print(f"scene {KITCHEN_SCENE.name}: {world.model.ngeom} geoms, {world.model.nbody} bodies")
+    for label, states in (("torso+arm", arm), ("base", base)):
+        api_rates, bare_rates = [], []
+        for _ in range(args.repeats):
+            api_rates.append(_rate(world.is_valid, states))
+            bare_rates.append(_rate(bare, states))
+        valid = np.mean([world.is_valid(q) for q in states])
+        api, raw = max(api_rates), max(bare_rates)
+        print(
+            f"{label:10s} states {args.states} (valid {valid:.0%}): API {api:,.0f} checks/s, "
+            f"bare loop {raw:,.0f} checks/s, API/bare {api / raw:.2f} "
+            f"(overhead {100 * (1 - api / raw):.0f} %)"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

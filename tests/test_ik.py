@@ -1,0 +1,99 @@
+"""tamp_mj.ik: damped-least-squares IK for the tool site, cylinder grasp poses."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tamp_mj.geometry import Pose
+from tamp_mj.ik import GRIPPER_MAX_OPENING, TOP_GRASP_TILT, cylinder_grasps, solve_ik
+
+TOP_GRASP_ARM = (0.315, 1.3744, 0.9045, -0.3691, 1.1742, 1.3614, -1.1027, 0.0)
+CAN_RADIUS, CAN_HEIGHT = 0.033, 0.12
+
+
+@pytest.fixture(scope="module")
+def kitchen():
+    from tamp_mj.controls import shipped_control_set
+    from tamp_mj.paths import KITCHEN_SCENE
+    from tamp_mj.world import World
+
+    world = World.load(KITCHEN_SCENE)
+    return world, shipped_control_set("tiago_torso_arm_gripper", world.robot), world.config()
+
+
+def test_reaches_the_papers_top_grasp_pose_within_tolerance(kitchen) -> None:
+    world, arm, home = kitchen
+    top = home.copy()
+    top[3:11] = TOP_GRASP_ARM
+    target = world.tool_pose(top)
+    before = world.config()
+    q = solve_ik(world, arm, target, home, seed=0)
+    assert q is not None
+    pos_err, rot_err = world.tool_pose(q).distance(target)
+    assert pos_err <= 0.005 and rot_err <= 0.05
+    moved = np.flatnonzero(q != home)
+    assert set(moved) <= set(arm.joint_indices.tolist())
+    np.testing.assert_allclose(q[11:13], home[11:13])  # fingers cannot move the tool: kept
+    assert np.all(q >= world.robot.lower - 1e-12) and np.all(q <= world.robot.upper + 1e-12)
+    assert world.is_valid(q)
+    np.testing.assert_array_equal(world.config(), before)  # the world's state is untouched
+
+
+def test_unreachable_target_gives_none(kitchen) -> None:
+    world, arm, home = kitchen
+    far = Pose(np.array([-2.5, 2.5, 0.9]), np.array([1.0, 0.0, 0.0, 0.0]))
+    assert solve_ik(world, arm, far, home, seed=0, restarts=2) is None
+
+
+def test_seeded_and_collision_free_grasps_for_the_red_can(kitchen) -> None:
+    world, arm, home = kitchen
+    grasps = cylinder_grasps(world.object_pose("cokecan_2"), CAN_RADIUS, CAN_HEIGHT,
+                             facing=home[:2])
+    solutions = [solve_ik(world, arm, g, home, seed=4) for g in grasps[:5]]
+    found = [q for q in solutions if q is not None]
+    assert found, "no lateral or top grasp of cokecan_2 reachable from counter A"
+    assert all(world.is_valid(q) for q in found)
+    again = [solve_ik(world, arm, g, home, seed=4) for g in grasps[:5]]
+    for a, b in zip(solutions, again, strict=True):
+        assert (a is None and b is None) or np.array_equal(a, b)
+
+
+def _axes(pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    m = pose.matrix()
+    return m[:, 0], m[:, 1], m[:, 2]
+
+
+def test_cylinder_grasps_geometry_and_order() -> None:
+    can = Pose(np.array([1.0, 0.5, 0.9]), np.array([1.0, 0.0, 0.0, 0.0]))
+    robot_xy = (1.0, -0.5)  # robot south of the can, so +y is "toward the can"
+    grasps = cylinder_grasps(can, 0.03, 0.12, n_lateral=8, n_top=4, facing=robot_xy)
+    assert len(grasps) == 12
+    lateral = [g for g in grasps if abs(_axes(g)[2][2]) < 1e-9]
+    tops = [g for g in grasps if _axes(g)[2][2] < -0.5]
+    assert len(lateral) == 8 and len(tops) == 4
+    for g in lateral:
+        x, y, z = _axes(g)
+        np.testing.assert_allclose(g.pos, [1.0, 0.5, 0.96], atol=1e-12)  # axis, mid-height
+        assert abs(y[2]) < 1e-9 and abs(z @ y) < 1e-9  # closing axis horizontal
+        np.testing.assert_allclose(x, [0, 0, 1], atol=1e-9)
+    first_approach = _axes(grasps[0])[2]
+    np.testing.assert_allclose(first_approach, [0, 1, 0], atol=1e-9)  # from the robot side
+    for g in tops:
+        z = _axes(g)[2]
+        assert z[2] == pytest.approx(-np.cos(TOP_GRASP_TILT))
+        assert z[1] > 0  # tilted away from the robot
+        assert g.pos[2] == pytest.approx(0.9 + 0.12 - 0.04)
+    # Front lateral grasps (approach within 90 degrees of robot->can) come before the tops.
+    first_top = next(i for i, g in enumerate(grasps) if g is tops[0])
+    assert all(_axes(g)[2][1] > 0 for g in grasps[:first_top])
+    assert all(_axes(g)[2][1] <= 1e-9 for g in grasps[first_top + 4 :])
+
+
+def test_cylinder_grasps_without_robot_and_too_wide() -> None:
+    can = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
+    grasps = cylinder_grasps(can, 0.03, 0.1, n_lateral=4, top=False)
+    approaches = np.array([_axes(g)[2] for g in grasps])
+    np.testing.assert_allclose(approaches, [[-1, 0, 0], [0, -1, 0], [1, 0, 0], [0, 1, 0]],
+                               atol=1e-9)
+    assert cylinder_grasps(can, GRIPPER_MAX_OPENING, 0.1) == []

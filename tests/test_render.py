@@ -1,0 +1,118 @@
+"""Off-screen rendering: frames, clips with the expected frame count, keyframe strips."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp_mj.errors import RenderError, TampError, UnknownNameError
+
+SCENE = """
+<mujoco>
+  <worldbody>
+    <light pos="0 0 3"/>
+    <geom type="plane" size="2 2 0.1" rgba="0.5 0.5 0.5 1"/>
+    <camera name="overview" pos="0 -2 1.5" xyaxes="1 0 0 0 0.6 0.8"/>
+    <body name="box" pos="0 0 1"><freejoint/><geom type="box" size="0.1 0.1 0.1" rgba="1 0 0 1"/>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+@pytest.fixture(scope="module")
+def backend() -> str:
+    from tamp_mj.render import gl_backend
+
+    try:
+        return gl_backend()
+    except RenderError as exc:
+        pytest.skip(f"no off-screen OpenGL backend on this machine: {exc}")
+
+
+@pytest.fixture
+def model_data():  # type: ignore[no-untyped-def]
+    import mujoco
+
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    return model, data
+
+
+def test_renders_the_named_camera(backend: str, model_data) -> None:  # type: ignore[no-untyped-def]
+    from tamp_mj.render import Renderer
+
+    model, data = model_data
+    with Renderer(model, width=160, height=120, camera="overview") as renderer:
+        frame = renderer.render(data)
+        assert frame.shape == (120, 160, 3) and frame.dtype == np.uint8
+        rgb = frame.astype(int)
+        assert (rgb[..., 0] > 2 * rgb[..., 1] + 30).any(), "the red box is in view"
+        assert frame[:5].mean() < frame[-5:].mean()  # dark sky on top, floor below: upright
+    with pytest.raises(UnknownNameError, match="overview"):
+        Renderer(model, camera="nope")
+
+
+def test_clip_has_one_frame_per_tick(backend: str, model_data, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    import imageio.v3 as iio
+    import mujoco
+
+    from tamp_mj.render import Renderer, VideoWriter
+
+    model, data = model_data
+    path = tmp_path / "clip.mp4"
+    with Renderer(model, width=160, height=120) as renderer, VideoWriter(path, fps=10) as video:
+        for _ in range(7):
+            mujoco.mj_step(model, data)
+            video.append(renderer.render(data))
+    frames = iio.imread(path)
+    assert frames.shape == (7, 120, 160, 3)
+    with pytest.raises(TampError, match=".mp4 or .gif"):
+        VideoWriter(tmp_path / "clip.avi")
+
+
+def test_keyframe_strip_has_one_labelled_panel_per_action(tmp_path: Path) -> None:
+    import imageio.v3 as iio
+
+    from tamp_mj.render import write_keyframe_strip
+
+    frames = [np.full((90, 120, 3), 40 * i, dtype=np.uint8) for i in range(3)]
+    path = tmp_path / "keys.png"
+    write_keyframe_strip(frames, ["(pick a b c)", "(move a b c)", "(place a b c)"], path)
+    strip = iio.imread(path)
+    assert strip.shape[1] == 3 * 120 and strip.shape[0] > 90  # label band underneath
+    band = strip[90:, :120]
+    assert (band < 128).any(), "the label is drawn"
+    with pytest.raises(RenderError):
+        write_keyframe_strip(frames, ["only one"], path)
+
+
+@pytest.mark.slow
+def test_simulated_clip_and_keyframes(backend: str, tmp_path: Path) -> None:
+    import imageio.v3 as iio
+
+    from tamp_mj.paths import KITCHEN_SCENE
+    from tamp_mj.sim import simulate
+    from tamp_mj.taskfile import Segment, TaskPlan
+
+    home = [1.2, -1.2, np.pi / 2, 0.07, 0.0550, -0.0004, -0.0118, 1.6690, -1.4661, 1.3006, 0.0,
+            0.045, 0.045, 0.0, -0.1309]
+    look = np.array(home)
+    look[13] = 0.4  # turn the head
+    plan = TaskPlan(KITCHEN_SCENE, {}, [
+        Segment("transit", np.array([home, look]), action="(look tiago)"),
+        Segment("transit", np.array([look, home]), action="(back tiago)"),
+    ])
+    video, keys = tmp_path / "run.mp4", tmp_path / "keys.png"
+    fps, width, height = 10, 160, 120
+    report = simulate(plan, video=video, keyframes=keys, camera="follow",
+                      width=width, height=height, fps=fps)
+    assert report.success, report.reasons
+    frames = iio.imread(video)
+    assert frames.shape[1:] == (height, width, 3)
+    # frame k shows time k / fps, from t = 0 to the end of the replay
+    assert len(frames) == int(report.sim_time * fps + 1e-6) + 1
+    assert iio.imread(keys).shape[1] == len(plan.segments) * width

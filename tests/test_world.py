@@ -1,0 +1,164 @@
+"""World model: names, poses, collision checking against a full contact scan, attach/detach."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from tamp_mj.errors import ModelError, UnknownNameError
+from tamp_mj.geometry import Pose
+from tamp_mj.paths import KITCHEN_SCENE
+from tamp_mj.world import ROBOT_JOINTS, World
+
+HOME_ARM = [0.07, 0.0550, -0.0004, -0.0118, 1.6690, -1.4661, 1.3006, 0.0, 0.045, 0.045]
+TOP_GRASP = [0.315, 1.3744, 0.9045, -0.3691, 1.1742, 1.3614, -1.1027, 0.0, 0.045, 0.045]
+COUNTER_A = [1.2, -1.2, np.pi / 2]
+COUNTER_B = [-0.15, 0.30, np.pi]
+
+
+@pytest.fixture()
+def world() -> World:
+    return World.load(KITCHEN_SCENE)
+
+
+def _q(base: list[float], rest: list[float]) -> np.ndarray:
+    q = np.zeros(len(ROBOT_JOINTS))
+    q[0:3] = base
+    q[3:13] = rest
+    q[14] = -0.1309
+    return q
+
+
+def test_robot_bookkeeping(world: World) -> None:
+    robot = world.robot
+    assert robot.joints == ROBOT_JOINTS and robot.name == "tiago"
+    assert robot.index("arm_4_joint") == 7
+    assert robot.lower[3] == 0 and robot.upper[3] == pytest.approx(0.35)
+    assert not robot.limited[2] and robot.limited[4]
+    assert "arm_7_link" in robot.links and "cokecan_2" not in robot.links
+    assert world.objects == ("cokecan_1", "cokecan_2", "glass_1", "glass_2")
+    assert np.allclose(world.config(), _q(COUNTER_A, HOME_ARM), atol=1e-6)  # keyframe home
+
+
+def test_unknown_names_list_the_valid_ones(world: World) -> None:
+    with pytest.raises(UnknownNameError, match="cokecan_2") as info:
+        world.object_pose("redcan")
+    assert "glass_1" in info.value.valid
+    with pytest.raises(UnknownNameError, match="arm_7_link"):
+        world.link_pose("gripper")
+    with pytest.raises(UnknownNameError, match="arm_3_joint"):
+        world.robot.index("elbow")
+    with pytest.raises(UnknownNameError):
+        world.attach("cokecan_2", link="head_2_link")
+    with pytest.raises(ModelError):
+        world.set_config(np.zeros(3))
+
+
+def test_paper_configurations_are_valid(world: World) -> None:
+    for base in (COUNTER_A, COUNTER_B):
+        for arm in (HOME_ARM, TOP_GRASP):
+            q = _q(base, arm)
+            assert world.is_valid(q), (base, arm, world.collisions(q))
+    tcp = world.tool_pose(_q(COUNTER_A, TOP_GRASP)).pos
+    can = world.object_pose("cokecan_2").pos
+    assert np.linalg.norm(tcp[:2] - can[:2]) < 0.02
+
+
+def test_closed_fingers_on_the_can_collide_until_it_is_attached(world: World) -> None:
+    q = _q(COUNTER_A, TOP_GRASP)
+    q[11:13] = 0.0
+    assert not world.is_valid(q)
+    pairs = world.collisions(q)
+    assert ("cokecan_2_geom", "gripper_left_finger_pad") in pairs or (
+        "gripper_left_finger_pad",
+        "cokecan_2_geom",
+    ) in pairs
+    world.set_config(q)
+    world.attach("cokecan_2")
+    assert world.is_valid(q), world.collisions(q)  # held can on the counter, in the gripper
+
+
+def _physics_contacts(world: World, data: mujoco.MjData, q: np.ndarray) -> bool:
+    """Full mj_forward scan of the physics model; pairs without a robot geom are ignored."""
+    m = world.physics_model
+    data.qpos[: len(q)] = q
+    mujoco.mj_forward(m, data)
+    root = m.body("base_link").id
+    robot = m.body_rootid[m.geom_bodyid] == root
+    return any(robot[c.geom1] or robot[c.geom2] for c in data.contact[: data.ncon])
+
+
+def test_is_valid_agrees_with_a_full_contact_scan(world: World) -> None:
+    rng = np.random.default_rng(7)
+    data = mujoco.MjData(world.physics_model)
+    mujoco.mj_resetDataKeyframe(world.physics_model, data, 0)
+    lo, hi = world.robot.lower, world.robot.upper
+    outcomes = []
+    for i in range(1000):
+        q = rng.uniform(lo, hi)
+        base = COUNTER_A if i % 2 else COUNTER_B
+        q[0:3] = np.asarray(base) + rng.uniform([-0.4, -0.4, -0.5], [0.4, 0.4, 0.5])
+        valid = world.is_valid(q)
+        assert valid != _physics_contacts(world, data, q), (q, world.collisions(q))
+        outcomes.append(valid)
+    assert 0.2 < np.mean(outcomes) < 0.8  # both kinds of state were exercised
+
+
+def test_attached_object_follows_collides_and_is_released_where_carried(world: World) -> None:
+    q = _q(COUNTER_A, TOP_GRASP)
+    world.set_config(q)
+    start = world.object_pose("cokecan_2")
+    relative = world.attach("cokecan_2")
+    assert set(world.attached) == {"cokecan_2"}
+    assert world.attached["cokecan_2"].link == "arm_7_link"
+    expected = world.link_pose("arm_7_link").inverse() * start
+    assert np.allclose(relative.pos, expected.pos) and np.allclose(relative.quat, expected.quat)
+
+    lifted = q.copy()
+    lifted[3] += 0.03
+    lifted[10] = 0.8  # also turn the wrist: the can turns with it
+    world.set_config(lifted)
+    carried = world.object_pose("cokecan_2")
+    link = world.link_pose("arm_7_link")
+    assert np.allclose(carried.pos, (link * relative).pos)
+    assert carried.pos[2] == pytest.approx(start.pos[2] + 0.03, abs=0.01)
+    assert world.is_valid(lifted)
+
+    sunk = q.copy()
+    sunk[3] -= 0.08  # push the held can into the worktop
+    assert not world.is_valid(sunk)
+    names = {n for pair in world.collisions(sunk) for n in pair}
+    assert "cokecan_2_geom" in names and "counter_a_top" in names
+
+    world.detach("cokecan_2")
+    assert not world.attached
+    released = world.object_pose("cokecan_2")
+    assert np.allclose(released.pos, carried.pos) and np.allclose(released.quat, carried.quat)
+    world.set_config(q)
+    assert np.allclose(world.object_pose("cokecan_2").pos, carried.pos)  # stays put
+    with pytest.raises(ModelError):
+        world.detach("cokecan_2")
+
+
+def test_set_object_pose_moves_the_obstacle(world: World) -> None:
+    q = _q(COUNTER_A, TOP_GRASP)
+    assert world.is_valid(q)
+    world.set_object_pose("glass_2", Pose(world.tool_pose(q).pos, [1, 0, 0, 0]))
+    assert not world.is_valid(q)
+
+
+def test_clearance_margin(world: World) -> None:
+    q = _q(COUNTER_A, TOP_GRASP)
+    assert world.is_valid(q)
+    assert not World.load(KITCHEN_SCENE, clearance=0.03).is_valid(q)  # fingers near the can
+    assert World.load(KITCHEN_SCENE, clearance=0.03).is_valid(_q([0.3, -0.3, 0.0], HOME_ARM))
+
+
+def test_load_errors(tmp_path) -> None:
+    with pytest.raises(ModelError):
+        World.load(tmp_path / "missing.xml")
+    bad = tmp_path / "bad.xml"
+    bad.write_text("<mujoco><worldbody><geom type='sphere' size='0.1'/></worldbody></mujoco>")
+    with pytest.raises(ModelError, match="base_x"):
+        World.load(bad)
