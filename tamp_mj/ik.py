@@ -30,6 +30,7 @@ TOP_GRASP_TILT = 0.2  # rad, top-grasp approach tilted away from the robot
 _DAMPING = 0.05
 _MAX_STEP = 0.2  # rad or m per iteration
 _ITERATIONS = 150
+_CANDIDATES = 3  # random-start solutions compared before choosing one
 _PATIENCE = 15  # iterations without a 1 % improvement before a start is abandoned
 
 
@@ -100,6 +101,7 @@ def solve_ik(
     # Dimensions that cannot move the tool (the fingers) keep their q_init values.
     active = np.any(np.abs(kin.jacobian() @ chart.mix) > 1e-9, axis=0)
     tol = np.array([position_tol, orientation_tol])
+    found: list[np.ndarray] = []
     for attempt in range(restarts + 1):
         x = x0.copy()
         if attempt:
@@ -108,18 +110,31 @@ def solve_ik(
         if x is None:
             continue
         q = chart.to_q(x)
-        if not collision_free or world.is_valid(q):
-            return q
-    return None
+        if collision_free and not world.is_valid(q):
+            continue
+        if attempt == 0:
+            return q  # reached from q_init itself: the least motion
+        found.append(q)
+        if len(found) == _CANDIDATES:
+            break
+    if not found:
+        return None
+    # Of a few random-start solutions, the one nearest q_init: random starts land in
+    # odd postures (pinned at limits, elbow in a pocket) that planners connect poorly.
+    return min(found, key=lambda q: float(np.sum(np.abs(q - q_init))))
 
 
 def _descend(
-    kin: _Kinematics, chart: JointChart, target: Pose, x: np.ndarray, tol: np.ndarray
+    kin: _Kinematics,
+    chart: JointChart,
+    target: Pose,
+    x: np.ndarray,
+    tol: np.ndarray,
 ) -> np.ndarray | None:
     """Damped least squares from ``x``: the point reached when within ``tol``, else None.
 
-    It polishes to a tenth of the tolerance when it can, and gives up early on a start
-    that stops improving (a local minimum or a joint limit).
+    It polishes to a tenth of the tolerance when it can, and gives
+    up early on a start that stops improving (a local minimum or a joint limit).
     """
     best, since_best, reached = np.inf, 0, None
     for _ in range(_ITERATIONS):

@@ -8,8 +8,8 @@ the chosen backend instead of relying on ``mujoco.Renderer``: ``import mujoco`` 
 backend at import time (GLFW when ``MUJOCO_GL`` is unset), and the caller may already have
 imported it.
 
-Fast defaults: shadows, reflections and multisampling off (MuJoCo's defaults cost ~15x at
-640x480 on a CPU renderer).
+Fast defaults: shadows, reflections and multisampling off (on this CPU the kitchen renders at
+~4 fps with MuJoCo's defaults and ~45 fps without them, 640x480).
 """
 
 from __future__ import annotations
@@ -67,11 +67,12 @@ def _no_backend(tried: dict[str, str]) -> RenderError:
 
 @functools.cache
 def gl_backend() -> str:
-    """The off-screen backend for this process ('egl' or 'osmesa'); RenderError if none."""
+    """The GL backend for this process ('egl', 'osmesa', or 'glfw' if the user asked for
+    it); RenderError, naming the packages to install, when none works."""
     requested = os.environ.get("MUJOCO_GL", "").lower().strip()
     fixed = os.environ.get("PYOPENGL_PLATFORM", "").lower().strip() if "OpenGL" in sys.modules \
         else ""
-    if requested and requested not in _BACKENDS:
+    if requested and requested not in (*_BACKENDS, "glfw"):  # glfw: needs a display
         raise RenderError(f"MUJOCO_GL={requested!r} is not an off-screen backend: set it to "
                           "egl or osmesa, or unset it to let tamp-mj choose")
     if requested:

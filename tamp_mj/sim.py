@@ -81,6 +81,8 @@ class SimSettings:
 
 @dataclass(frozen=True, slots=True)
 class ObjectResult:
+    """Where one movable object ended up, against where the plan said it would."""
+
     name: str
     moved: bool  # transferred by the plan
     initial: Pose
@@ -101,6 +103,8 @@ class ObjectResult:
 
 @dataclass(frozen=True, slots=True)
 class SegmentResult:
+    """How one segment (action) of the plan went."""
+
     index: int
     kind: str
     action: str
@@ -127,6 +131,8 @@ class ContactEvent:
 
 @dataclass(frozen=True, slots=True)
 class ExecutionReport:
+    """Outcome of a replay; ``to_dict``/``to_json`` for machines, ``reasons`` for people."""
+
     success: bool
     reasons: list[str]
     objects: list[ObjectResult]
@@ -281,7 +287,6 @@ class _Replay:
         self.on_step: Callable[[mujoco.MjData], None] | None = None
         self.model = model = _load_model(plan.scene, settings)
         self.data = mujoco.MjData(model)
-        self.joints = ROBOT_JOINTS
         jids = [_name_id(model, "joint", j) for j in ROBOT_JOINTS]
         self.qadr = model.jnt_qposadr[jids].copy()
         self.dadr = model.jnt_dofadr[jids].copy()
@@ -297,12 +302,18 @@ class _Replay:
         for name in plan.initial_objects:
             if name not in self.objects:
                 raise UnknownNameError("object", name, self.objects)
+        for seg in plan.segments:  # fail before simulating, not halfway through
+            if seg.link:
+                _name_id(model, "body", seg.link)
+            if seg.kind == "transfer":
+                if seg.object not in self.objects:
+                    raise UnknownNameError("object", str(seg.object), self.objects)
+                _name_id(model, "equality", f"grasp_{seg.object}")
         robot_root = int(model.body_rootid[model.jnt_bodyid[jids[0]]])
         # body category: 0 environment, 1 robot, 2 + k object k (by its root body)
-        self.object_ids = list(self.objects.values())
         root = model.body_rootid
         self.body_cat = np.where(root == robot_root, 1, 0)
-        for k, body in enumerate(self.object_ids):
+        for k, body in enumerate(self.objects.values()):
             self.body_cat[root == body] = 2 + k
         self.geom_body = model.geom_bodyid.copy()
         self.force = np.zeros(6)
@@ -312,7 +323,6 @@ class _Replay:
         self.touchable: set[int] = set()  # objects the gripper may touch in this segment
         self.slip_ref: tuple[int, Pose] | None = None  # (link, object in link frame) if carried
         self.max_slip = 0.0
-        self.last_hold = (0.0, True)
         self.segment = -1
         self.events: dict[tuple[int, int, int], ContactEvent] = {}
         self.support: list[tuple[float, int, int, float, np.ndarray]] = []
@@ -526,12 +536,11 @@ def _movable_objects(model: mujoco.MjModel) -> dict[str, int]:
     return objects
 
 
-def _transfer(rp: _Replay, seg: Segment, path: np.ndarray, link: int) -> tuple[float, bool]:
-    """Grasp, carry, release; (max tracking error, fingers touched the object)."""
+def _transfer(rp: _Replay, seg: Segment, path: np.ndarray,
+              link: int) -> tuple[float, bool, bool]:
+    """Grasp, carry, release; (max tracking error, converged at the end, fingers touched)."""
     s = rp.settings
-    name = seg.object or ""
-    if name not in rp.objects:
-        raise UnknownNameError("object", name, rp.objects)
+    name = str(seg.object)
     obj = rp.objects[name]
     eq = _name_id(rp.model, "equality", f"grasp_{name}")
     worst = rp.follow(time_parameterize(path[:2], rp.vmax, rp.amax), keep=None)
@@ -539,19 +548,20 @@ def _transfer(rp: _Replay, seg: Segment, path: np.ndarray, link: int) -> tuple[f
     rp.move_fingers(s.finger_closed)
     grasped = rp.touching(rp.grasp_bodies, obj)
     pick_pos = rp.data.xpos[obj].copy()
+    rp.max_slip = 0.0
     if grasped:
         rel = rp.weld(eq, link, obj) if s.weld else \
             rp.body_pose(link).inverse() * rp.body_pose(obj)
         rp.carried, rp.slip_ref = obj, (link, rel)
     keep = rp.ctrl[list(_FINGERS)].copy()
     worst = max(worst, rp.follow(time_parameterize(path[1:], rp.vmax, rp.amax), keep=keep))
-    rp.last_hold = rp.hold()
+    hold_err, converged = rp.hold()
     _judge_support(rp, pick_pos, rp.data.xpos[obj].copy())
     rp.data.eq_active[eq] = 0
     rp.carried, rp.slip_ref = None, None
     rp.move_fingers(rp.finger_open)
     rp.run_for(s.settle_time)
-    return max(worst, rp.last_hold[0]), grasped
+    return max(worst, hold_err), converged, grasped
 
 
 def _judge_support(rp: _Replay, pick_pos: np.ndarray, place_pos: np.ndarray) -> None:
@@ -584,9 +594,7 @@ def _replay(rp: _Replay, plan: TaskPlan,
         slip: float | None = None
         grasped: bool | None = None
         if seg.kind == "transfer":
-            rp.max_slip = 0.0
-            worst, grasped = _transfer(rp, seg, path, link)
-            converged = rp.last_hold[1]
+            worst, converged, grasped = _transfer(rp, seg, path, link)
             slip = rp.max_slip
         else:
             worst = rp.follow(time_parameterize(path, rp.vmax, rp.amax), keep=None)
@@ -602,9 +610,6 @@ def _replay(rp: _Replay, plan: TaskPlan,
 def _judge(rp: _Replay, plan: TaskPlan, expected: Mapping[str, Pose] | None,
            actions: list[SegmentResult]) -> tuple[list[ObjectResult], list[str]]:
     s = rp.settings
-    for name in expected or {}:
-        if name not in rp.objects:
-            raise UnknownNameError("object", name, rp.objects)
     predicted = predicted_poses(plan, rp.model)
     predicted.update(expected or {})
     moved = {seg.object for seg in plan.segments if seg.kind == "transfer"}
@@ -637,6 +642,17 @@ def _judge(rp: _Replay, plan: TaskPlan, expected: Mapping[str, Pose] | None,
             reasons.append(f"{label}: {a.object} slipped {a.max_slip * 100:.1f} cm in the "
                            "gripper")
     return results, reasons
+
+
+def _estimated_duration(rp: _Replay, plan: TaskPlan) -> float:
+    """Simulated seconds a replay will roughly take (for the progress bar)."""
+    s = rp.settings
+    total = s.initial_settle
+    for seg in plan.segments:
+        total += time_parameterize(seg.path, rp.vmax, rp.amax).duration
+        if seg.kind == "transfer":
+            total += 0.5 + s.settle_time  # close and open the fingers, let the object settle
+    return total
 
 
 class _Film:
@@ -688,11 +704,15 @@ def simulate(
         gl_backend()  # choose (and export MUJOCO_GL) before this process imports mujoco
     with ExitStack() as stack:
         rp = _Replay(plan, settings)
+        for name in expected or {}:
+            if name not in rp.objects:
+                raise UnknownNameError("object", name, rp.objects)
         film = None
         if filming:
             film = _Film(stack, rp.model, video, keyframes is not None, camera, width, height,
                          fps)
             rp.on_step = film.on_step
+            film.bar.total = math.ceil(_estimated_duration(rp, plan) * fps) + 1
         rp.reset(plan)
         actions = _replay(rp, plan, None if film is None else lambda _: film.keyframe(rp.data))
         objects, reasons = _judge(rp, plan, expected, actions)

@@ -70,21 +70,27 @@ REGION_SAMPLES = 24
 _SAME_CONFIG = 1e-6
 #: Clearance (m) from the scene kept by motions whose ends allow it (see :func:`solve`).
 SAFE_CLEARANCE = 0.02
-#: Tool travel (m) of the straight stretch next to a grasp or place configuration.
+#: Tool travel (m) of the straight stretch next to a grasp or place configuration: at most
+#: the first, at least the second.
 APPROACH_DISTANCE = 0.15
+MIN_APPROACH_DISTANCE = 0.05
 #: Largest joint change (rad or m) allowed between a grasp configuration and its
 #: offset configuration (a larger one means IK jumped to another arm posture).
 _MAX_OFFSET_JOINT_CHANGE = 0.8
 
 
-def back_off(tool: Pose) -> Pose:
+#: IK step (m) when following an offset: one solve per step, each seeded by the last.
+_OFFSET_STEP = 0.05
+
+
+def back_off(tool: Pose, distance: float) -> Pose:
     """The tool pulled back along its approach axis (tool z)."""
-    return tool * Pose([0.0, 0.0, -APPROACH_DISTANCE], [1.0, 0.0, 0.0, 0.0])
+    return tool * Pose([0.0, 0.0, -distance], [1.0, 0.0, 0.0, 0.0])
 
 
-def lift(tool: Pose) -> Pose:
+def lift(tool: Pose, distance: float) -> Pose:
     """The tool raised vertically (lifting what it holds off its support)."""
-    return Pose(tool.pos + np.array([0.0, 0.0, APPROACH_DISTANCE]), tool.quat)
+    return Pose(tool.pos + np.array([0.0, 0.0, distance]), tool.quat)
 
 
 class TampStatus(Enum):
@@ -266,6 +272,7 @@ class _Client:
         self.world = world
         self.safe = safe
         self.worlds = (world,) if safe is None else (world, safe)
+        self.clear = None if safe is None else _CarriedClearance(safe, clearance)
         self.clearance = clearance
         self.seed = seed
         self.planner = planner
@@ -290,6 +297,8 @@ class _Client:
 
     def reset(self) -> np.ndarray:
         """Initial state of the configuration: objects placed, nothing held; returns q0."""
+        if self.clear is not None:
+            self.clear.carry(None)
         for world in self.worlds:
             for obj in list(world.attached):
                 world.detach(obj)
@@ -315,14 +324,17 @@ class _Client:
         """Attach at configuration ``q`` in every world (same relative pose in each)."""
         self.set_config(q)
         relative = self.world.attach(obj, link)
-        if self.safe is not None:
+        if self.safe is not None and self.clear is not None:
             self.safe.attach(obj, link)
+            self.clear.carry(obj)
         return relative
 
     def detach(self, obj: str, q: np.ndarray) -> None:
         self.set_config(q)
         for world in self.worlds:
             world.detach(obj)
+        if self.clear is not None:
+            self.clear.carry(None)
 
     def initial_objects(self) -> dict[str, Pose]:
         poses = dict(self.scene_poses)
@@ -342,9 +354,10 @@ class _Client:
         from the scene survive tracking errors), else, or when that fails, in the exact one."""
         from tamp_mj.motion import plan_motion
 
-        worlds = [self.world]
-        if self.safe is not None and self.safe.is_valid(start) and self.safe.is_valid(goal):
-            worlds.insert(0, self.safe)
+        worlds: list[Any] = [self.world]
+        clear = self.clear
+        if clear is not None and clear.is_valid(start) and clear.is_valid(goal):
+            worlds.insert(0, clear)
         for world in worlds:
             result = plan_motion(world, cset, start, goal, planner=self.planner,
                                  time_limit=self.time_limit, seed=self.next_seed())
@@ -354,19 +367,19 @@ class _Client:
                 purpose, result.status.value, result.planner,
                 0 if result.path is None else len(result.path), result.checks,
                 result.plan_time, result.simplify_time,
-                self.clearance if world is self.safe else 0.0, result.message,
+                self.clearance if world is clear else 0.0, result.message,
             ))
             if result.ok:
                 break
         return result
 
     def reach(self, cset: ControlSet, q_far: np.ndarray, q_near: np.ndarray,
-              offset: Callable[[Pose], Pose], purpose: str, report: ActionReport,
+              offset: Callable[[Pose, float], Pose], purpose: str, report: ActionReport,
               *, outward: bool) -> tuple[np.ndarray | None, str]:
         """Path between a region configuration (``q_far``) and a grasp or place one
-        (``q_near``), or None and why. It passes through the configuration whose tool pose is
-        ``offset(tool pose at q_near)``, so the stretch next to ``q_near`` is a short straight
-        move of the tool and the rest can keep clear of the scene; without that
+        (``q_near``), or None and why. It passes through the configuration where the tool is
+        at ``offset`` of its pose at ``q_near``, so the stretch next to ``q_near`` is a short
+        straight move of the tool and the rest can keep clear of the scene; without that
         configuration (no IK solution, no path) it is one plain motion."""
         q_mid = self.offset_config(cset, q_near, offset)
         if q_mid is not None:
@@ -385,17 +398,25 @@ class _Client:
         return result.path, "" if result.ok else result.status.value
 
     def offset_config(self, cset: ControlSet, q: np.ndarray,
-                      offset: Callable[[Pose], Pose]) -> np.ndarray | None:
-        """IK near ``q`` (no restarts: the solution must stay on the same branch)."""
+                      offset: Callable[[Pose, float], Pose]) -> np.ndarray | None:
+        """IK for the tool at ``offset`` of its pose at ``q``, followed from ``q`` in small
+        steps without restarts (so the arm keeps its posture) up to APPROACH_DISTANCE, or as
+        far as the arm gets beyond MIN_APPROACH_DISTANCE; None when it gets less far."""
         from tamp_mj.ik import solve_ik
 
         t0 = time.perf_counter()
-        target = offset(self.world.tool_pose(q))
-        q_mid = solve_ik(self.world, cset, target, q, seed=self.next_seed(), restarts=0)
+        tool = self.world.tool_pose(q)
+        steps = int(np.ceil(APPROACH_DISTANCE / _OFFSET_STEP))
+        reached, q_mid = 0.0, q
+        for k in range(1, steps + 1):
+            distance = APPROACH_DISTANCE * k / steps
+            q_next = solve_ik(self.world, cset, offset(tool, distance), q_mid,
+                              seed=self.next_seed(), restarts=0)
+            if q_next is None or np.max(np.abs(q_next - q)) > _MAX_OFFSET_JOINT_CHANGE:
+                break
+            reached, q_mid = distance, q_next
         self.times.grasp_selection += time.perf_counter() - t0
-        if q_mid is None or np.max(np.abs(q_mid - q)) > _MAX_OFFSET_JOINT_CHANGE:
-            return None
-        return q_mid
+        return q_mid if reached >= MIN_APPROACH_DISTANCE - 1e-9 else None
 
     def connect(self, cset: ControlSet, q: np.ndarray, start: np.ndarray, pieces: list[_Piece],
                 report: ActionReport, held: _Held | None) -> np.ndarray:
@@ -624,6 +645,74 @@ class _Client:
                                            reports)
             report.ok = True
         return pieces, RoundReport([str(a) for a in plan], None, "", reports)
+
+
+class _CarriedClearance:
+    """``is_valid`` of a world that also keeps the carried object ``clearance`` from the scene.
+
+    World exempts contacts between a carried object and the static scene down to -2 mm, so
+    that an object can be grasped where it rests; away from its support the client wants
+    clearance for the object too. This checks the object's collision geoms, at the pose its
+    link carries them, against every other collidable geom except the robot's (on a copy of
+    the physics model, with the object's geoms given the clearance as margin).
+    """
+
+    def __init__(self, world: World, clearance: float) -> None:
+        import copy
+
+        import mujoco
+
+        self._mj = mujoco
+        self.world = world
+        self.model = copy.deepcopy(world.physics_model)
+        self.data = mujoco.MjData(self.model)
+        self.clearance = clearance
+        robot = {self.model.body(name).id for name in world.robot.links}
+        self._scene_geoms = [
+            g for g in range(self.model.ngeom)
+            if int(self.model.geom_bodyid[g]) not in robot
+            and (self.model.geom_contype[g] or self.model.geom_conaffinity[g])
+        ]
+        self._carried: tuple[str, int, Pose] | None = None  # link, qpos address, relative
+
+    def carry(self, obj: str | None) -> None:
+        """Check ``obj`` (attached in ``world``) from now on; None: nothing carried."""
+        m = self.model
+        m.geom_contype[:] = 0
+        m.geom_conaffinity[:] = 0
+        m.geom_margin[:] = 0.0
+        self._carried = None
+        if obj is not None:
+            body = m.body(obj).id
+            for g in self._scene_geoms:
+                if int(m.geom_bodyid[g]) == body:
+                    m.geom_contype[g], m.geom_margin[g] = 2, self.clearance
+                else:
+                    m.geom_conaffinity[g] = 2
+            attachment = self.world.attached[obj]
+            adr = int(m.jnt_qposadr[m.joint(f"{obj}_joint").id])
+            self._carried = (attachment.link, adr, attachment.relative)
+        for b in range(m.nbody):
+            geoms = slice(int(m.body_geomadr[b]), int(m.body_geomadr[b] + m.body_geomnum[b]))
+            m.body_contype[b] = int(np.bitwise_or.reduce(m.geom_contype[geoms], initial=0))
+            m.body_conaffinity[b] = int(np.bitwise_or.reduce(m.geom_conaffinity[geoms],
+                                                             initial=0))
+
+    def is_valid(self, q: np.ndarray) -> bool:
+        if not self.world.is_valid(q):
+            return False
+        if self._carried is None:
+            return True
+        link, adr, relative = self._carried
+        pose = self.world.link_pose(link, q) * relative
+        self.data.qpos[adr:adr + 3] = pose.pos
+        self.data.qpos[adr + 3:adr + 7] = pose.quat
+        self._mj.mj_kinematics(self.model, self.data)
+        self._mj.mj_collision(self.model, self.data)
+        return self.data.ncon == 0
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.world, name)
 
 
 def object_cylinder(world: World, obj: str, obj_pose: Pose) -> tuple[Pose, float, float]:

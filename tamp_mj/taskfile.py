@@ -111,7 +111,8 @@ def write_taskfile(plan: TaskPlan, path: str | Path) -> None:
             block.set("action", seg.action)
         for q in seg.path:
             etree.SubElement(block, "Conf").text = _row_text(q)
-    Path(path).write_bytes(etree.tostring(root, pretty_print=True, xml_declaration=True))
+    text = etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")
+    Path(path).write_bytes(text)
 
 
 class _Reader:

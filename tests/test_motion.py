@@ -18,7 +18,7 @@ import pytest
 from tamp_mj.errors import UnknownNameError
 from tamp_mj.geometry import Pose
 from tamp_mj.ik import solve_ik
-from tamp_mj.motion import MotionStatus, plan_motion
+from tamp_mj.motion import PLANNERS, MotionResult, MotionStatus, plan_motion
 
 N_JOINTS = 15
 BASE_RADIUS = 0.2
@@ -189,8 +189,8 @@ def test_unknown_planner_lists_the_valid_names_and_aliases_work() -> None:
     assert_good_path(world, result, start, goal, 0.05)
 
 
-@pytest.mark.parametrize("planner", ["KPIECE1", "BITstar", "PRM"])
-def test_other_planners_solve_the_stand_in(planner: str) -> None:
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_every_registered_planner_solves_the_stand_in(planner: str) -> None:
     world = DiscWorld()
     start, goal = config(-0.5, -0.3), config(0.5, -0.3, 1.0)
     result = plan_motion(world, BASE, start, goal, planner=planner, direct=False)
@@ -311,3 +311,25 @@ def test_kitchen_transfer_carries_the_can(kitchen) -> None:
     world.set_config(result.path[-1])
     assert np.linalg.norm(world.object_pose("cokecan_2").pos - start_can.pos) > 0.1
     world.detach("cokecan_2")
+
+
+def test_benchmark_log_converts_to_a_planner_arena_database(tmp_path: Path) -> None:
+    import importlib.util
+
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / "motion.py"
+    spec = importlib.util.spec_from_file_location("motion_benchmark", script)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    world = DiscWorld()
+    start, goal = config(-0.5, -0.3), config(0.5, -0.3, 1.0)
+    query = bench.Query("standin", world, BASE, start, goal, False)
+    results: dict[str, list[MotionResult]] = {
+        p: [plan_motion(world, BASE, start, goal, planner=p, seed=s, direct=False)
+            for s in range(2)]
+        for p in ("RRTConnect", "RRT")
+    }
+    results["RRT"].append(plan_motion(world, BASE, config(0.0, 0.0), goal))  # invalid start
+    log = tmp_path / "standin.log"
+    bench.write_log(log, query, {"RRTConnect": results["RRTConnect"] + results["RRT"][2:],
+                                 "RRT": results["RRT"]}, 5.0, 1.0)
+    assert bench.planner_arena_db([log], tmp_path / "arena.db") == 6

@@ -3,11 +3,17 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pytest
 
 from tamp_mj.errors import RenderError, TampError, UnknownNameError
+
+if TYPE_CHECKING:
+    import mujoco
+
+    ModelData = tuple[mujoco.MjModel, mujoco.MjData]
 
 SCENE = """
 <mujoco>
@@ -33,7 +39,7 @@ def backend() -> str:
 
 
 @pytest.fixture
-def model_data():  # type: ignore[no-untyped-def]
+def model_data() -> ModelData:
     import mujoco
 
     model = mujoco.MjModel.from_xml_string(SCENE)
@@ -42,7 +48,7 @@ def model_data():  # type: ignore[no-untyped-def]
     return model, data
 
 
-def test_renders_the_named_camera(backend: str, model_data) -> None:  # type: ignore[no-untyped-def]
+def test_renders_the_named_camera(backend: str, model_data: ModelData) -> None:
     from tamp_mj.render import Renderer
 
     model, data = model_data
@@ -56,7 +62,9 @@ def test_renders_the_named_camera(backend: str, model_data) -> None:  # type: ig
         Renderer(model, camera="nope")
 
 
-def test_clip_has_one_frame_per_tick(backend: str, model_data, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_clip_has_one_frame_per_tick(
+    backend: str, model_data: ModelData, tmp_path: Path
+) -> None:
     import imageio.v3 as iio
     import mujoco
 
@@ -116,3 +124,33 @@ def test_simulated_clip_and_keyframes(backend: str, tmp_path: Path) -> None:
     # frame k shows time k / fps, from t = 0 to the end of the replay
     assert len(frames) == int(report.sim_time * fps + 1e-6) + 1
     assert iio.imread(keys).shape[1] == len(plan.segments) * width
+
+
+def test_missing_backend_error_names_the_packages(monkeypatch: pytest.MonkeyPatch) -> None:
+    from tamp_mj import render
+
+    def unavailable(backend: str) -> None:
+        raise ImportError(f"lib{backend} not found")
+
+    monkeypatch.delenv("MUJOCO_GL", raising=False)
+    monkeypatch.setattr(render, "_probe", lambda backend: "cannot create a context")
+    monkeypatch.setattr(render, "_import_backend", unavailable)
+    render.gl_backend.cache_clear()
+    try:
+        with pytest.raises(RenderError) as exc:
+            render.gl_backend()
+    finally:
+        render.gl_backend.cache_clear()
+    assert "apt-get install" in str(exc.value)
+    assert "libegl1" in str(exc.value) and "libosmesa6" in str(exc.value)
+
+
+def test_gif_clip(tmp_path: Path) -> None:
+    import imageio.v3 as iio
+
+    from tamp_mj.render import VideoWriter
+
+    with VideoWriter(tmp_path / "clip.gif", fps=10) as video:
+        for i in range(4):
+            video.append(np.full((40, 60, 3), 50 * i, dtype=np.uint8))
+    assert iio.imread(tmp_path / "clip.gif").shape == (4, 40, 60, 3)

@@ -202,3 +202,14 @@ def test_finger_friction_alone_carries_the_can_and_slip_is_measured() -> None:
     assert report.success, report.reasons
     slip = report.actions[1].max_slip
     assert slip is not None and 0.0 < slip < SimSettings().slip_tolerance
+
+
+def test_unknown_names_fail_before_simulating() -> None:
+    from tamp_mj.errors import UnknownNameError
+
+    plan = pick_place_plan()
+    wrong = Segment("transfer", plan.segments[1].path, "teapot", "arm_7_link", "(pick)")
+    with pytest.raises(UnknownNameError, match="teapot.*cokecan_2"):
+        simulate(TaskPlan(plan.scene, plan.initial_objects, [plan.segments[0], wrong]))
+    with pytest.raises(UnknownNameError, match="teapot"):
+        simulate(plan, expected={"teapot": Pose.identity()})

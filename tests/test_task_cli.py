@@ -9,7 +9,8 @@ from pathlib import Path
 DATA = Path(__file__).resolve().parent / "data" / "pddl"
 DOMAIN = DATA / "paper_domain.pddl"
 PROBLEM = DATA / "paper_problem.pddl"
-PLAN = "(move Rob room1 room2)\n(pick Rob objA room2)\n(move Rob room2 room1)\n(place Rob objA room1)\n"
+PLAN = ("(move Rob room1 room2)\n(pick Rob objA room2)\n(move Rob room2 room1)\n"
+        "(place Rob objA room1)\n")
 
 
 def tamp_plan(*args: str | Path) -> subprocess.CompletedProcess[str]:
@@ -59,9 +60,9 @@ def test_plan_file_is_written_and_not_overwritten(tmp_path: Path) -> None:
 
 
 def test_plan_command_does_not_import_heavy_modules() -> None:
-    code = ("import sys; from tamp_mj.cli import main; main(['plan', %r, %r]); "
-            "print(sorted(m for m in ('mujoco', 'ompl', 'numpy') if m in sys.modules))"
-            % (str(DOMAIN), str(PROBLEM)))
+    code = (f"import sys; from tamp_mj.cli import main; main(['plan', {str(DOMAIN)!r}, "
+            f"{str(PROBLEM)!r}]); print(sorted(m for m in ('mujoco', 'ompl', 'numpy') "
+            "if m in sys.modules))")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=60)
     assert proc.stdout.strip().endswith("[]"), proc.stdout + proc.stderr

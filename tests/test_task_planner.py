@@ -19,7 +19,6 @@ from tamp_mj.task import (
 )
 from tamp_mj.task.heuristics import INF, make_hff
 
-
 DATA = Path(__file__).resolve().parent / "data" / "pddl"
 PAPER_DOMAIN = (DATA / "paper_domain.pddl").read_text()
 PAPER_PROBLEM = (DATA / "paper_problem.pddl").read_text()
@@ -178,7 +177,7 @@ def test_negative_preconditions_and_goals() -> None:
 def test_time_limit() -> None:
     # 9 rooms in a ring: quick to solve, but no time at all is allowed
     rooms = [f"r{i}" for i in range(9)]
-    doors = " ".join(f"(door {a} {b})" for a, b in zip(rooms, rooms[1:] + rooms[:1]))
+    doors = " ".join(f"(door {a} {b})" for a, b in zip(rooms, rooms[1:] + rooms[:1], strict=True))
     problem = (f"(define (problem p) (:domain rooms) (:objects {' '.join(rooms)} - room)"
                f" (:init (at r0) {doors}) (:goal (and (visited r5) (visited r8))))")
     result = solve(ROOMS, problem, time_limit=0.0)
