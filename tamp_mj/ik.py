@@ -4,7 +4,9 @@
 control set (the same dimensions :mod:`tamp_mj.motion` plans in; coupled fingers follow
 their lead joint), on a private ``MjData`` of the world's planning model, so the world's
 own state is never touched. Joint limits are enforced by clamping every step; the first
-attempt starts at ``q_init``, the others at seeded uniform samples within the limits.
+attempt starts at ``q_init`` (its solution is returned as is: the least motion), the others
+at seeded uniform samples within the limits, and of the first few of those that succeed the
+one nearest ``q_init`` is returned.
 
 Tool frame (site ``gripper_tcp``): z = approach direction, y = closing axis.
 """
@@ -23,7 +25,6 @@ if TYPE_CHECKING:
     from tamp_mj.motion import JointChart
     from tamp_mj.world import World
 
-TOOL_SITE = "gripper_tcp"
 GRIPPER_MAX_OPENING = 0.09  # m, both fingers fully open (2 x 0.045)
 TOP_GRASP_DEPTH = 0.04  # m, tool site below the top of the object in top grasps
 TOP_GRASP_TILT = 0.2  # rad, top-grasp approach tilted away from the robot
@@ -50,6 +51,8 @@ class _Kinematics:
 
     def __init__(self, world: World) -> None:
         import mujoco
+
+        from tamp_mj.world import TOOL_SITE
 
         self._mj = mujoco
         self.model = world.model
@@ -96,7 +99,7 @@ def solve_ik(
     chart = joint_chart(world, control_set, q_init)
     kin = _Kinematics(world)
     rng = np.random.default_rng(seed)
-    x0 = np.clip(chart.from_q(q_init), chart.lower, chart.upper)
+    x0 = _bounded(chart, chart.from_q(q_init))
     kin.tool(chart.to_q(x0))
     # Dimensions that cannot move the tool (the fingers) keep their q_init values.
     active = np.any(np.abs(kin.jacobian() @ chart.mix) > 1e-9, axis=0)
@@ -133,8 +136,8 @@ def _descend(
 ) -> np.ndarray | None:
     """Damped least squares from ``x``: the point reached when within ``tol``, else None.
 
-    It polishes to a tenth of the tolerance when it can, and gives
-    up early on a start that stops improving (a local minimum or a joint limit).
+    It polishes to a tenth of the tolerance when it can, and gives up early on a start
+    that stops improving (a local minimum or a joint limit).
     """
     best, since_best, reached = np.inf, 0, None
     for _ in range(_ITERATIONS):
@@ -157,8 +160,14 @@ def _descend(
         biggest = float(np.max(np.abs(dx)))
         if biggest > _MAX_STEP:
             dx *= _MAX_STEP / biggest
-        x = np.clip(x + dx, chart.lower, chart.upper)
+        x = _bounded(chart, x + dx)
     return reached
+
+
+def _bounded(chart: JointChart, x: np.ndarray) -> np.ndarray:
+    """Limited joints clamped to their range, wrapped ones (base yaw) wrapped."""
+    wrapped = (x + np.pi) % (2 * np.pi) - np.pi
+    return np.where(chart.wrapped, wrapped, np.clip(x, chart.lower, chart.upper))
 
 
 def cylinder_grasps(

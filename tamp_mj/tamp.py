@@ -17,6 +17,14 @@ grounded in the element of the TAMP configuration that names it:
 * **MOVE**: the element's (base) control set, from its ``from`` to its ``to``
   configuration.
 
+Motions next to a grasp or place configuration are split in two: the stretch nearest to it
+is a short straight move of the tool (backing off along the approach axis, or lifting what is
+held), found by IK followed in small steps; the rest of the motion, and every connecting and
+base motion, is planned with the largest of ``CLEARANCES`` that its ends allow, the carried
+object included, so that the path survives tracking errors when executed under dynamics.
+Only what must touch (the last centimetres of a grasp or a place) is planned at contact
+distance.
+
 The robot state carries over between actions: every action starts where the previous one
 ended, and a connecting motion (with the action's control set) is inserted when that is
 not the action's start configuration. Configurations given in controls keep the joints the
@@ -68,8 +76,11 @@ DEFAULT_MAX_ROUNDS = 8
 #: Poseregion samples tried per Place (each solved by IK).
 REGION_SAMPLES = 24
 _SAME_CONFIG = 1e-6
-#: Clearance (m) from the scene kept by motions whose ends allow it (see :func:`solve`).
-SAFE_CLEARANCE = 0.02
+#: Clearances (m) from the scene a motion keeps when its ends allow (see :func:`solve`):
+#: planned paths are followed with some tracking error under dynamics.
+CLEARANCES = (0.02, 0.01)
+#: Share of the time limit a motion query gets in a clearance world before the fallback.
+CLEARANCE_TIME_SHARE = 0.2
 #: Tool travel (m) of the straight stretch next to a grasp or place configuration: at most
 #: the first, at least the second.
 APPROACH_DISTANCE = 0.15
@@ -85,7 +96,7 @@ _OFFSET_STEP = 0.05
 
 def back_off(tool: Pose, distance: float) -> Pose:
     """The tool pulled back along its approach axis (tool z)."""
-    return tool * Pose([0.0, 0.0, -distance], [1.0, 0.0, 0.0, 0.0])
+    return tool * Pose(np.array([0.0, 0.0, -distance]), np.array([1.0, 0.0, 0.0, 0.0]))
 
 
 def lift(tool: Pose, distance: float) -> Pose:
@@ -266,14 +277,12 @@ class _Held:
 class _Client:
     """Grounds task plans in one world; owns the world's state while solving."""
 
-    def __init__(self, config: TampConfig, world: World, safe: World | None, *, seed: int,
-                 planner: str, time_limit: float, clearance: float, times: StageTimes) -> None:
+    def __init__(self, config: TampConfig, world: World, clear: list[_CarriedClearance], *,
+                 seed: int, planner: str, time_limit: float, times: StageTimes) -> None:
         self.config = config
         self.world = world
-        self.safe = safe
-        self.worlds = (world,) if safe is None else (world, safe)
-        self.clear = None if safe is None else _CarriedClearance(safe, clearance)
-        self.clearance = clearance
+        self.clear = clear  # clearance worlds, largest clearance first
+        self.worlds = (world, *(c.world for c in clear))
         self.seed = seed
         self.planner = planner
         self.time_limit = time_limit
@@ -297,11 +306,11 @@ class _Client:
 
     def reset(self) -> np.ndarray:
         """Initial state of the configuration: objects placed, nothing held; returns q0."""
-        if self.clear is not None:
-            self.clear.carry(None)
+        for clear in self.clear:
+            clear.carry(None)
         for world in self.worlds:
-            for obj in list(world.attached):
-                world.detach(obj)
+            for held in list(world.attached):
+                world.detach(held)
             for name, pose in self.scene_poses.items():
                 world.set_object_pose(name, pose)
             for obj in self.config.objects:
@@ -324,17 +333,17 @@ class _Client:
         """Attach at configuration ``q`` in every world (same relative pose in each)."""
         self.set_config(q)
         relative = self.world.attach(obj, link)
-        if self.safe is not None and self.clear is not None:
-            self.safe.attach(obj, link)
-            self.clear.carry(obj)
+        for clear in self.clear:
+            clear.world.attach(obj, link)
+            clear.carry(obj)
         return relative
 
     def detach(self, obj: str, q: np.ndarray) -> None:
         self.set_config(q)
         for world in self.worlds:
             world.detach(obj)
-        if self.clear is not None:
-            self.clear.carry(None)
+        for clear in self.clear:
+            clear.carry(None)
 
     def initial_objects(self) -> dict[str, Pose]:
         poses = dict(self.scene_poses)
@@ -350,24 +359,29 @@ class _Client:
 
     def motion(self, cset: ControlSet, start: np.ndarray, goal: np.ndarray, purpose: str,
                report: ActionReport) -> MotionResult:
-        """Plan in the clearance world when both ends are valid there (paths that keep away
-        from the scene survive tracking errors), else, or when that fails, in the exact one."""
+        """Plan with the largest clearance both ends allow (paths that keep away from the
+        scene survive tracking errors); at contact distance when none does or that fails."""
         from tamp_mj.motion import plan_motion
 
         worlds: list[Any] = [self.world]
-        clear = self.clear
-        if clear is not None and clear.is_valid(start) and clear.is_valid(goal):
-            worlds.insert(0, clear)
+        for clear in self.clear:
+            if clear.is_valid(start) and clear.is_valid(goal):
+                worlds.insert(0, clear)
+                break
         for world in worlds:
+            # with clearance it is only worth a short try: the exact world is the fallback
+            limit = self.time_limit if world is self.world else CLEARANCE_TIME_SHARE * (
+                self.time_limit)
             result = plan_motion(world, cset, start, goal, planner=self.planner,
-                                 time_limit=self.time_limit, seed=self.next_seed())
+                                 time_limit=limit, seed=self.next_seed())
             self.times.motion_planning += result.plan_time
             self.times.simplification += result.simplify_time
             report.motions.append(MotionReport(
                 purpose, result.status.value, result.planner,
                 0 if result.path is None else len(result.path), result.checks,
                 result.plan_time, result.simplify_time,
-                self.clearance if world is clear else 0.0, result.message,
+                world.clearance if isinstance(world, _CarriedClearance) else 0.0,
+                result.message,
             ))
             if result.ok:
                 break
@@ -385,10 +399,10 @@ class _Client:
         if q_mid is not None:
             legs = ([(q_near, q_mid, f"{purpose}-first"), (q_mid, q_far, purpose)] if outward
                     else [(q_far, q_mid, purpose), (q_mid, q_near, f"{purpose}-final")])
-            paths = []
+            paths: list[np.ndarray] = []
             for a, b, label in legs:
                 result = self.motion(cset, a, b, label, report)
-                if not result.ok:
+                if result.path is None:
                     break
                 paths.append(result.path)
             else:
@@ -470,8 +484,8 @@ class _Client:
         axis_pose, radius, height = object_cylinder(self.world, obj, obj_pose)
         from tamp_mj.ik import cylinder_grasps
 
-        base_xy = q_region[:2]
-        for i, target in enumerate(cylinder_grasps(axis_pose, radius, height, facing=base_xy)):
+        facing = (float(q_region[0]), float(q_region[1]))  # the robot base, world xy
+        for i, target in enumerate(cylinder_grasps(axis_pose, radius, height, facing=facing)):
             yield f"cylinder{i}", "ik-cylinder", self.ik(cset, target, q_region)
 
     def place_candidates(self, spec: ActionSpec, cset: ControlSet, held: _Held,
@@ -498,7 +512,7 @@ class _Client:
             x = rng.uniform(region.xmin, region.xmax)
             y = rng.uniform(region.ymin, region.ymax)
             yaw = yaws[i % len(yaws)]
-            pose = Pose([x, y, region.z], quat_mul(yaw_to_quat(yaw), upright))
+            pose = Pose(np.array([x, y, region.z]), quat_mul(yaw_to_quat(yaw), upright))
             yield (_yaw_name(f"region{i}", yaw), "ik-region",
                    self.ik(cset, pose * tool_in_object, q_region))
 
@@ -647,6 +661,30 @@ class _Client:
         return pieces, RoundReport([str(a) for a in plan], None, "", reports)
 
 
+def clearance_world(scene: Path, clearance: float) -> World:
+    """``World.load(scene, clearance=clearance)`` that keeps the clearance for every geom.
+
+    World sets the margins after compiling, but MuJoCo's midphase prunes geom pairs of
+    multi-geom bodies with bounding boxes computed at compile time, so a margin added later
+    is ignored there (a finger 3.5 mm from a glass bowl passes a 2 cm check). Compiling a copy
+    of the scene with the margin on every geom inflates those boxes; World then sets the
+    margins it wants (0 for the robot's own pairs) as usual.
+    """
+    import tempfile
+
+    import mujoco
+
+    from tamp_mj.world import World
+
+    spec = mujoco.MjSpec.from_file(str(scene))
+    for geom in spec.geoms:
+        geom.margin = max(float(geom.margin), clearance)
+    with tempfile.TemporaryDirectory() as folder:
+        inflated = Path(folder) / scene.name
+        inflated.write_text(spec.to_xml())
+        return World.load(inflated, clearance=clearance)
+
+
 class _CarriedClearance:
     """``is_valid`` of a world that also keeps the carried object ``clearance`` from the scene.
 
@@ -737,7 +775,8 @@ def object_cylinder(world: World, obj: str, obj_pose: Pose) -> tuple[Pose, float
         raise GroundingFailure(f"{obj} has no cylinder that fits the gripper to grasp by IK; "
                                "give <Graspconf> or <Grasptransf> candidates")
     half, g = best
-    local = Pose(model.geom_pos[g], model.geom_quat[g]) * Pose([0.0, 0.0, -half], [1, 0, 0, 0])
+    local = Pose(model.geom_pos[g], model.geom_quat[g]) * Pose(np.array([0.0, 0.0, -half]),
+                                                               np.array([1.0, 0.0, 0.0, 0.0]))
     return obj_pose * local, float(model.geom_size[g][0]), 2 * half
 
 
@@ -791,14 +830,15 @@ def solve(
     planner: str = "RRTConnect",
     time_limit: float = 5.0,
     max_rounds: int = DEFAULT_MAX_ROUNDS,
-    clearance: float = SAFE_CLEARANCE,
+    clearances: tuple[float, ...] = CLEARANCES,
 ) -> TampResult:
     """Solve a TAMP configuration: task plan, then ground every action (Algorithm 1).
 
     ``time_limit`` bounds each motion query and the task planner. A configuration given as
     a path is parsed and validated first (:class:`ConfigError` on the first problem).
-    ``world`` reuses a loaded scene (its state is changed). Motions keep ``clearance`` (m)
-    from the scene where their ends allow it (0 plans everything at contact distance).
+    ``world`` reuses a loaded scene (its state is changed). A motion keeps the largest of
+    ``clearances`` (m) from the scene that its two ends allow, carried object included, and
+    is planned at contact distance when none does (or none is given).
     """
     from tamp_mj.motion import resolve_planner
     from tamp_mj.task import PlanStatus, parse_domain, parse_problem, plan
@@ -816,13 +856,12 @@ def solve(
     assert config.domain is not None and config.problem is not None
     domain = quiet(parse_domain, config.domain.path)
     problem = quiet(parse_problem, config.problem.path, domain)
-    safe = None
-    if clearance > 0 and config.scene is not None:
-        from tamp_mj.world import World
-
-        safe = World.load(config.scene.path, clearance=clearance)
-    client = _Client(config, world, safe, seed=seed, planner=planner, time_limit=time_limit,
-                     clearance=clearance, times=times)
+    clear = []
+    if config.scene is not None:
+        clear = [_CarriedClearance(clearance_world(config.scene.path, c), c)
+                 for c in sorted(clearances, reverse=True) if c > 0]
+    client = _Client(config, world, clear, seed=seed, planner=planner, time_limit=time_limit,
+                     times=times)
     forbidden: set[tuple[str, ...]] = set()
     rounds: list[RoundReport] = []
 

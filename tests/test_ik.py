@@ -97,3 +97,19 @@ def test_cylinder_grasps_without_robot_and_too_wide() -> None:
     np.testing.assert_allclose(approaches, [[-1, 0, 0], [0, -1, 0], [1, 0, 0], [0, 1, 0]],
                                atol=1e-9)
     assert cylinder_grasps(can, GRIPPER_MAX_OPENING, 0.1) == []
+
+
+def test_base_control_set_ik_moves_only_the_base(kitchen) -> None:
+    from tamp_mj.controls import shipped_control_set
+
+    world, _, home = kitchen
+    base = shipped_control_set("tiago_base", world.robot)
+    moved = home.copy()
+    moved[:3] = 1.0, -1.35, np.pi - 0.1  # yaw near +pi: the solver must wrap, not clamp
+    start = home.copy()
+    start[2] = -np.pi + 0.2
+    q = solve_ik(world, base, world.tool_pose(moved), start, seed=0)
+    assert q is not None
+    np.testing.assert_allclose(q[3:], home[3:])
+    assert np.linalg.norm(q[:2] - moved[:2]) < 0.01
+    assert abs((q[2] - moved[2] + np.pi) % (2 * np.pi) - np.pi) < 0.05

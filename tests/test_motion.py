@@ -189,6 +189,12 @@ def test_unknown_planner_lists_the_valid_names_and_aliases_work() -> None:
     assert_good_path(world, result, start, goal, 0.05)
 
 
+def test_planner_registry_matches_the_backend() -> None:
+    from tamp_mj.motion import ompl_backend
+
+    assert set(PLANNERS) == set(ompl_backend.PLANNER_CLASSES)
+
+
 @pytest.mark.parametrize("planner", PLANNERS)
 def test_every_registered_planner_solves_the_stand_in(planner: str) -> None:
     world = DiscWorld()
@@ -319,6 +325,7 @@ def test_benchmark_log_converts_to_a_planner_arena_database(tmp_path: Path) -> N
     script = Path(__file__).resolve().parents[1] / "benchmarks" / "motion.py"
     spec = importlib.util.spec_from_file_location("motion_benchmark", script)
     bench = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = bench  # dataclasses look their module up there
     spec.loader.exec_module(bench)
     world = DiscWorld()
     start, goal = config(-0.5, -0.3), config(0.5, -0.3, 1.0)

@@ -18,6 +18,8 @@ REDCAN = KITCHEN_CONFIGS / "tampconfig_redcan.xml"
 CONTROLS = ASSETS_DIR / "tiago_kitchen" / "controls"
 HOME = "0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000"
 TOP = "0.900 0.500 0.930 0.620 0.570 0.825 0.110 0.500 1.000"
+#: Lateral grasp of the red can from counter A (IK on a cylinder grasp, approach +y).
+LATERAL = "1.000 0.305 0.585 0.442 0.854 0.823 0.944 0.192 1.000"
 #: Base controls (x, y, rz) of the regions (kitchen_facts.md §3); C is an open spot
 #: between the counters, used as a detour.
 BASE = {"counterA": "0.700 0.300 0.250", "counterB": "0.475 0.550 0.500",
@@ -56,13 +58,12 @@ def move(a: str, b: str, to: str | None = None) -> str:
 
 def kitchen_config(tmp_path: Path, *, regions: tuple[str, ...] = ("counterA", "counterB"),
                    objects: str = "", pick_a: list[tuple[str, str]] | None = None,
-                   moves: list[str] | None = None,
-                   place_b: list[tuple[str, str]] | None = None) -> Path:
+                   moves: list[str] | None = None, place_b: str | None = None) -> Path:
     """A one-can kitchen task with every ground action covered (top grasp everywhere
-    unless overridden)."""
+    unless overridden; ``place_b`` is a whole Place element)."""
     top = [("topgrasp", TOP)]
     actions = [manipulation("Pick", "counterA", pick_a or top),
-               manipulation("Place", "counterB", place_b or top)]
+               place_b or manipulation("Place", "counterB", top)]
     actions += [manipulation(kind, r, top) for r in regions for kind in ("Pick", "Place")
                 if (kind, r) not in (("Pick", "counterA"), ("Place", "counterB"))]
     actions += moves or [move("counterA", "counterB")]
@@ -132,15 +133,27 @@ def test_same_seed_same_paths() -> None:
 
 
 def test_blocked_first_grasp_candidate_picks_the_second(tmp_path: Path) -> None:
-    # a grasp with the torso at its lowest drives the fingers through the can and counter
-    low = "0.000" + TOP[5:]
-    config = kitchen_config(tmp_path, pick_a=[("lowgrasp", low), ("topgrasp", TOP)])
-    result = solve(config, seed=0)
-    assert result.ok, result.reason
-    pick = result.actions[0]
+    # lateral grasp of the red can from the robot's side (found by IK), then the top grasp;
+    # the can is put down anywhere in a patch of counter B (IK on Poseregion samples)
+    grasps = [("lateral", LATERAL), ("topgrasp", TOP)]
+    place = (f'<Place robot="Tiago" object="redcan" region="counterB"><Obj>cokecan_2</Obj>'
+             f"<Cont>{CONTROLS / 'tiago_torso_arm_gripper.cntr'}</Cont>"
+             f"<Regioncontrols>{HOME}</Regioncontrols>"
+             f"<Poseregion>-1.05 -0.85 0.2 0.4 0.902 0 0 0 1</Poseregion></Place>")
+    free = solve(kitchen_config(tmp_path, pick_a=grasps, place_b=place), seed=0)
+    assert free.ok, free.reason
+    assert free.actions[0].chosen == "lateral"
+    assert free.actions[2].chosen is not None and free.actions[2].chosen.startswith("region")
+    # a glass next to the can, on the robot's side, blocks the lateral grasp
+    glass = '<Object name="glass_1">1.17 -0.57 0.902 0 0 0 1</Object>'
+    blocked = solve(kitchen_config(tmp_path, objects=glass, pick_a=grasps, place_b=place),
+                    seed=0)
+    assert blocked.ok, blocked.reason
+    pick = blocked.actions[0]
     assert pick.chosen == "topgrasp"
-    assert [c.name for c in pick.candidates] == ["lowgrasp", "topgrasp"]
-    assert pick.candidates[0].outcome.startswith("in collision")
+    assert [c.name for c in pick.candidates] == ["lateral", "topgrasp"]
+    assert pick.candidates[0].outcome.startswith("in collision") and "glass_1" in (
+        pick.candidates[0].outcome)
 
 
 def test_geometrically_infeasible_first_plan_backtracks(tmp_path: Path) -> None:

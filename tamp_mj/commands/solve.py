@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     t = result.times
     print(f"times (s): task planning {t.task_planning:.3f}, grasp selection/IK "
           f"{t.grasp_selection:.3f}, motion planning {t.motion_planning:.3f}, simplification "
-          f"{t.simplification:.3f}, scene loading {t.validation:.3f}, total {t.total:.3f}")
+          f"{t.simplification:.3f}, validation {t.validation:.3f}, total {t.total:.3f}")
     code = 0
     if result.ok:
         assert result.task_plan is not None

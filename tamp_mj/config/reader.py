@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
 from lxml import etree
 
 from tamp_mj.config.model import (
@@ -129,7 +130,7 @@ class _Reader:
             quat = self.orientation_quat(el, values[3:])
         finally:
             self.orientation = saved
-        return None if quat is None else Pose(values[:3], quat)
+        return None if quat is None else Pose(np.array(values[:3]), np.array(quat))
 
     def controls(self, el: etree._Element) -> Controls | None:
         values = self.floats(el)

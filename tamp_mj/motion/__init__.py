@@ -12,19 +12,26 @@ Validity is ``world.is_valid`` on the full configuration, so objects attached in
 made while the object is attached.
 
 Pipeline of :func:`plan_motion`: start/goal checks (colliding geoms named) -> direct
-segment (when valid, returned without a planner run; ``planner == "direct"``) -> OMPL ->
-shortcutting (bounded, seeded) -> interpolation to ``max_step`` -> dense re-validation of
-every row. A path that fails re-validation is reported as NO_SOLUTION, never returned.
+segment (when valid, returned without a planner run; ``planner == "direct"``) -> OMPL
+(first exact solution; approximate ones are failures) -> shortcutting (seeded, bounded by
+validity checks) -> interpolation to ``max_step`` -> dense re-validation of every row. OMPL
+checks edges at its own sample points, so a row can still fail: the query then reruns with a
+derived seed (at most three runs, all within ``time_limit``); a path that fails is never
+returned.
 
-Determinism: see :mod:`tamp_mj.motion.ompl_backend` (each query reseeds OMPL from ``seed``;
-shortcutting draws from ``numpy.random.default_rng(seed)``).
+Determinism: each OMPL run reseeds OMPL from the seed (see
+:mod:`tamp_mj.motion.ompl_backend`) and shortcutting draws from
+``numpy.random.default_rng(seed)`` with a budget in checks, not seconds, so one seed gives
+one path, in one process or across processes. Exceptions: PRM/PRM* (threaded), runs that
+end on the time limit, and shortcutting stopped by its 0.25 s safety clock on an overloaded
+machine.
 """
 
 from __future__ import annotations
 
 import builtins
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import Enum
 from typing import TYPE_CHECKING
 
@@ -37,7 +44,8 @@ if TYPE_CHECKING:
     from tamp_mj.controls import ControlSet
     from tamp_mj.world import World
 
-# Kept in step with ompl_backend.PLANNER_CLASSES (that module is imported lazily).
+# Kept in step with ompl_backend.PLANNER_CLASSES (that module is imported lazily). Not here:
+# LazyPRM (not in the ompl 2.0.1 bindings), AORRTC (anytime: always runs to the time limit).
 PLANNERS: tuple[str, ...] = (
     "RRTConnect",
     "RRT",
@@ -54,8 +62,12 @@ PLANNERS: tuple[str, ...] = (
 )
 # Kautham's planner names (``omplRRTConnect`` ...) accepted as aliases.
 KAUTHAM_ALIASES: dict[str, str] = {f"ompl{name}": name for name in PLANNERS}
-SIMPLIFY_BUDGET_S = 0.05
-_ATTEMPTS = 3  # OMPL runs per query when an edge fails the dense check
+# Shortcutting budget in validity checks (~10 us each in the kitchen: about 15 ms).
+SIMPLIFY_CHECKS = 1500
+# OMPL's edge-check step as a multiple of max_step. 2 saves ~15 % of the planner's checks on
+# the kitchen queries and no query needed a rerun in 80 (3 and 4 made 5-25 % fail 3 runs).
+EDGE_RESOLUTION = 2.0
+_ATTEMPTS = 3  # OMPL runs per query when a row of its path fails the dense re-validation
 
 
 class MotionStatus(Enum):
@@ -71,13 +83,13 @@ class MotionStatus(Enum):
 class MotionResult:
     status: MotionStatus
     path: np.ndarray | None          # (N, 15) full configurations; None unless EXACT
-    plan_time: float                 # s, start/goal checks + direct check + planner
+    plan_time: float                 # s, everything but simplify_time (checks, planner runs)
     simplify_time: float             # s, shortcutting + interpolation + re-validation
     checks: int                      # world.is_valid calls made for this query
     message: str = ""
     planner: str = ""                # planner that produced the path, or "direct"
     waypoints: int = 0               # path rows before interpolation
-    length: float = field(default=0.0)  # path length in planning coordinates
+    length: float = 0.0              # path length in planning coordinates
 
     @property
     def ok(self) -> bool:
@@ -190,7 +202,7 @@ def plan_motion(
     *,
     planner: str = "RRTConnect",
     time_limit: float = 5.0,
-    range: float | None = None,  # noqa: A002 - the contract's (and OMPL's) name
+    range: float | None = None,  # shadows the builtin: the contract's (and OMPL's) name
     seed: int = 0,
     simplify: bool = True,
     max_step: float = 0.05,
@@ -199,7 +211,8 @@ def plan_motion(
     """Plan a collision-free path from ``start`` to ``goal`` moving only ``control_set``.
 
     ``max_step`` bounds every joint's change between returned rows (joint units); every
-    returned row has been checked. ``direct=False`` always runs the planner (benchmarks).
+    returned row has been checked (OMPL itself checks edges every ``2 * max_step``).
+    ``direct=False`` always runs the planner (benchmarks).
     """
     from tamp_mj.motion import ompl_backend
 
@@ -251,7 +264,7 @@ def plan_motion(
                 chart.wrapped,
                 is_valid_x,
                 np.random.default_rng(attempt_seed),
-                time_budget=SIMPLIFY_BUDGET_S,
+                max_checks=SIMPLIFY_CHECKS,
             )
         rows = chart.to_q(paths.interpolate(waypoints, max_step, chart.wrapped))
         nonlocal checks
@@ -264,27 +277,24 @@ def plan_motion(
         return rows, ""
 
     kept = np.empty((0, len(chart.lead)))
-    plan_time = simplify_time = 0.0
+    simplify_time = 0.0
     rows: np.ndarray | None = None
     if direct and paths.segment_valid(x_start, x_goal, max_step, chart.wrapped, is_valid_x):
         used = "direct"
-        plan_time = time.perf_counter() - t0
         t1 = time.perf_counter()
-        rows, why = post_process(np.array([x_start, x_goal]), seed)
+        rows, outcome = post_process(np.array([x_start, x_goal]), seed)
         simplify_time = time.perf_counter() - t1
-        outcome = why
     else:
         used = name
         outcome = "timeout"
-        # OMPL samples edges every max_step (Euclidean); the rows of the final path are other
-        # points. A row that fails (a collision between OMPL's samples) reruns the query
-        # with a derived seed, within the time limit.
+        # OMPL samples its edges every EDGE_RESOLUTION * max_step (Euclidean, joint units);
+        # every row of the final path is checked afterwards. A row that fails (a collision
+        # between OMPL's samples) reruns the query with a derived seed, within time_limit.
         for attempt in builtins.range(_ATTEMPTS):
             remaining = time_limit - (time.perf_counter() - t0)
             if remaining <= 0:
                 outcome = "timeout"
                 break
-            t_plan = time.perf_counter()
             result = ompl_backend.solve(
                 lower=chart.lower,
                 upper=chart.upper,
@@ -292,13 +302,12 @@ def plan_motion(
                 start=x_start,
                 goal=x_goal,
                 is_valid=is_valid_x,
-                resolution=max_step,
+                resolution=EDGE_RESOLUTION * max_step,
                 planner=name,
                 time_limit=remaining,
                 range_=range,
                 seed=seed + attempt * 1_000_003,
             )
-            plan_time += time.perf_counter() - t_plan
             outcome = result.status
             if result.waypoints is None:
                 break
@@ -309,7 +318,7 @@ def plan_motion(
             if rows is not None:
                 break
             outcome = why
-        plan_time += _checks_time(t0, plan_time, simplify_time)
+    plan_time = time.perf_counter() - t0 - simplify_time  # checks, OMPL, edge bookkeeping
     if rows is None:
         status = {
             "approximate": MotionStatus.APPROXIMATE,
@@ -329,11 +338,6 @@ def plan_motion(
         len(kept),
         paths.length(kept, chart.wrapped),
     )
-
-
-def _checks_time(t0: float, plan_time: float, simplify_time: float) -> float:
-    """Time spent outside OMPL and post-processing (start/goal checks), counted as planning."""
-    return max(0.0, time.perf_counter() - t0 - plan_time - simplify_time)
 
 
 __all__ = [

@@ -19,6 +19,12 @@ Multi-threaded planners (PRM and PRM* grow the roadmap while another thread chec
 solution) depend on thread timing and are not reproducible; neither is any query that ends
 on its time limit.
 
+Planners stop at their first exact solution (the path-length objective gets an infinite
+cost threshold), so the asymptotically optimal ones behave as feasibility planners here.
+BITstar and SORRTstar need an informed sampler, which OMPL has for real-vector and SE2
+spaces only; for other compound spaces they are refused. KPIECE-style planners project a
+compound space through its real-vector part.
+
 Leak warnings: nanobind prints "leaked instances" at exit when an OMPL object is still
 referenced from a C++ cycle (e.g. a validity callback that closes over the
 SpaceInformation). The callback here closes over plain Python only, and every OMPL object
@@ -77,6 +83,7 @@ class _Space:
         self.linear = np.flatnonzero(~wrapped)
         self.angles = np.flatnonzero(wrapped)
         self.dim = len(wrapped)
+        self._indices = range(self.dim)
         bounds = ob.RealVectorBounds(max(len(self.linear), 1))
         for k, i in enumerate(self.linear):
             bounds.setLow(k, float(lower[i]))
@@ -101,11 +108,10 @@ class _Space:
             self.space.registerDefaultProjection(ob.SubspaceProjectionEvaluator(self.space, 0))
 
     def read(self, state: ob.State) -> np.ndarray:
+        if self.kind == "vector":  # the hot path of arm queries: one list, one array
+            return np.array([state[k] for k in self._indices])
         x = np.empty(self.dim)
-        if self.kind == "vector":
-            for k, i in enumerate(self.linear):
-                x[i] = state[k]
-        elif self.kind == "se2":
+        if self.kind == "se2":
             x[self.linear[0]] = state.getX()
             x[self.linear[1]] = state.getY()
             x[self.angles[0]] = state.getYaw()

@@ -73,27 +73,40 @@ def shortcut(
     is_valid: Validity,
     rng: np.random.Generator,
     *,
-    time_budget: float = 0.05,
+    max_checks: int = 2000,
     max_attempts: int = 60,
+    time_budget: float = 0.25,
 ) -> np.ndarray:
-    """Random shortcutting: replace the stretch between two points by a straight segment.
+    """Random shortcutting: replace the stretch between two path points by a straight segment.
 
-    Why our own and not OMPL's PathSimplifier: its time budget applies per round and it
-    draws from OMPL's RNG; this one is bounded by attempts (reproducible) and by a wall
-    clock budget (a safety stop: only a query that hits it can differ between runs).
-    Candidate end points lie anywhere on the path, not just at waypoints.
+    Why our own and not OMPL's PathSimplifier: its budget is wall-clock time and it draws
+    from OMPL's RNG. This one is bounded by validity checks and attempts, so the result
+    depends on the seed only; ``time_budget`` is a safety stop that only a heavily loaded
+    machine reaches (and only then can two runs differ). A greedy pass first drops
+    waypoints whose neighbours see each other; then random pairs of points anywhere on
+    the path are joined when the segment between them is valid.
     """
     path = np.array(waypoints, dtype=float)
     deadline = time.perf_counter() + time_budget
-    # Greedy pass first: drop waypoints whose neighbours see each other.
+    spent = 0
+
+    def valid(a: np.ndarray, b: np.ndarray) -> bool:
+        nonlocal spent
+        points = segment(a, b, step, wrapped)[1:-1]
+        spent += len(points)
+        return all(is_valid(p) for p in points)
+
+    def exhausted() -> bool:
+        return spent >= max_checks or time.perf_counter() >= deadline
+
     i = 0
-    while i + 2 < len(path) and time.perf_counter() < deadline:
-        if segment_valid(path[i], path[i + 2], step, wrapped, is_valid):
+    while i + 2 < len(path) and not exhausted():
+        if valid(path[i], path[i + 2]):
             path = np.delete(path, i + 1, axis=0)
         else:
             i += 1
     for _ in range(max_attempts):
-        if len(path) < 3 or time.perf_counter() >= deadline:
+        if len(path) < 3 or exhausted():
             break
         seg_len = np.linalg.norm(difference(path[:-1], path[1:], wrapped), axis=1)
         cum = np.concatenate([[0.0], np.cumsum(seg_len)])
@@ -104,9 +117,10 @@ def shortcut(
             continue
         p0 = _point_on(path, cum, k0, s0, wrapped)
         p1 = _point_on(path, cum, k1, s1, wrapped)
-        if segment_valid(p0, p1, step, wrapped, is_valid):
-            path = np.concatenate([path[: k0 + 1], [p0, p1], path[k1 + 1 :]])
-            path = _drop_duplicates(path, wrapped)
+        if valid(p0, p1):
+            path = _drop_duplicates(
+                np.concatenate([path[: k0 + 1], [p0, p1], path[k1 + 1 :]]), wrapped
+            )
     return path
 
 

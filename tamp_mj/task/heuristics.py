@@ -5,8 +5,8 @@ count of its unreached preconditions and fires when it drops to zero, so each
 (fact, operator) pair is touched once and nothing is re-grounded.  The relaxed plan is
 extracted as FF does (top layer down, easiest achiever first, add effects marked true at
 i and i-1), and the helpful actions are the operators applicable in the state that add a
-layer-1 subgoal.  The applicable operators come out of the first layer for free and drive
-successor generation.  Added-goal deletion (FF's EHC pruning, sec. 4.3) is optional per
+layer-1 subgoal, the relaxed plan's own first-layer actions first.  The applicable
+operators come out of the first layer for free and drive successor generation.  Added-goal deletion (FF's EHC pruning, sec. 4.3) is optional per
 call.
 
 Large tasks (many precondition entries) explore with NumPy, one vectorised step per layer;
@@ -24,30 +24,33 @@ INF = 1 << 60
 
 #: (h, helpful operators, applicable operators)
 Evaluation = tuple[int, list[int], list[int]]
-#: per-fact layer (-1 unreached), per-op layer code (~layer if fired, >= 0 if not), top layer,
-#: applicable operators; or None when a goal is unreachable / the state is a goal state
+#: per-fact layer (-1 unreached), per-op layer code (~layer if fired, >= 0 if not), top layer
+#: (-1 when a goal is unreachable), applicable operators
 _Explored = tuple[Sequence[int], Sequence[int], int, list[int]]
 
 #: precondition entries above which the NumPy explorer is used
 NUMPY_THRESHOLD = 20000
 
 
-def make_hff(task: Task, use_numpy: bool | None = None) -> Callable[..., Evaluation]:
-    """The evaluation function of ``task`` (``use_numpy`` None: decide by task size)."""
+def make_hff(task: Task, use_numpy: bool | None = None,
+             goal: frozenset[int] | None = None) -> Callable[..., Evaluation]:
+    """The evaluation function of ``task`` for ``goal`` (default the task's goal);
+    ``use_numpy`` None decides by task size."""
+    goal_set = task.goal if goal is None else goal
     if use_numpy is None:
         use_numpy = sum(len(p) for p in task.pre) > NUMPY_THRESHOLD
-    explore = _numpy_explorer(task) if use_numpy else _python_explorer(task)
+    explore = (_numpy_explorer if use_numpy else _python_explorer)(task, goal_set)
     adders = task.adders
     delete = task.delete
     pre = task.pre
     add = [tuple(sorted(a)) for a in task.add]
     add_sets = task.add
-    goal = tuple(sorted(task.goal))
+    goals = tuple(sorted(goal_set))
 
     def evaluate(state: frozenset[int], achieved: frozenset[int] | None = None) -> Evaluation:
         """h_FF of ``state``; with ``achieved`` (goals the last step added), FF's added-goal
         deletion: INF when the relaxed plan deletes one of them."""
-        for g in goal:
+        for g in goals:
             if g not in state:
                 break
         else:
@@ -62,12 +65,13 @@ def make_hff(task: Task, use_numpy: bool | None = None) -> Callable[..., Evaluat
         stride = top + 1
         goals_at: list[list[int]] = [[] for _ in range(stride)]
         marked: set[int] = set()
-        for g in goal:
+        for g in goals:
             lg = level[g]
             if lg > 0 and g not in marked:
                 marked.add(g)
                 goals_at[lg].append(g)
         true_at: set[int] = set()
+        first: list[int] = []  # relaxed-plan actions of layer 0
         h = 0
         for i in range(top, 0, -1):
             below = i - 1
@@ -97,20 +101,26 @@ def make_hff(task: Task, use_numpy: bool | None = None) -> Callable[..., Evaluat
                 for a in add[best]:
                     true_at.add(a * stride + i)
                     true_at.add(a * stride + below)
+                if not below:
+                    first.append(best)
+        # relaxed-plan actions first: the likeliest improvement is found earliest
         layer1 = set(goals_at[1])
-        helpful = [o for o in applicable if not layer1.isdisjoint(add_sets[o])]
+        chosen = set(first)
+        helpful = first + [o for o in applicable
+                           if o not in chosen and not layer1.isdisjoint(add_sets[o])]
         return h, helpful, applicable
 
     return evaluate
 
 
-def _python_explorer(task: Task) -> Callable[[frozenset[int]], _Explored]:
+def _python_explorer(task: Task, goal_set: frozenset[int]
+                     ) -> Callable[[frozenset[int]], _Explored]:
     n = len(task.facts)
     pre_of = task.pre_of
     add = [tuple(sorted(a)) for a in task.add]
     n_pre = [len(p) for p in task.pre]
     no_pre = list(task.no_pre)
-    goal = tuple(sorted(task.goal))
+    goal = tuple(sorted(goal_set))
     is_goal = [False] * n
     for g in goal:
         is_goal[g] = True
@@ -148,6 +158,7 @@ def _python_explorer(task: Task) -> Callable[[frozenset[int]], _Explored]:
                         if is_goal[a]:
                             remaining -= 1
             if not remaining:
+                applicable.sort()
                 return level, counter, nxt, applicable
             if not new:
                 return level, counter, -1, applicable
@@ -158,7 +169,8 @@ def _python_explorer(task: Task) -> Callable[[frozenset[int]], _Explored]:
     return explore
 
 
-def _numpy_explorer(task: Task) -> Callable[[frozenset[int]], _Explored]:
+def _numpy_explorer(task: Task, goal_set: frozenset[int]
+                    ) -> Callable[[frozenset[int]], _Explored]:
     import numpy as np
 
     n, m = len(task.facts), task.n_ops
@@ -172,7 +184,7 @@ def _numpy_explorer(task: Task) -> Callable[[frozenset[int]], _Explored]:
     pre_ptr, pre_flat = csr(task.pre_of)
     add_ptr, add_flat = csr([sorted(a) for a in task.add])
     n_pre = np.array([len(p) for p in task.pre], dtype=np.int64)
-    goal = np.array(sorted(task.goal), dtype=np.int64)
+    goal = np.array(sorted(goal_set), dtype=np.int64)
 
     def gather(ptr: np.ndarray, flat: np.ndarray, keys: np.ndarray) -> np.ndarray:
         starts = ptr[keys]

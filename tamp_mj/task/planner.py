@@ -71,11 +71,14 @@ def reachable_actions(domain: Domain, problem: Problem) -> list[GroundAction]:
 
 def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
          forbidden: Collection[GroundAction | tuple[str, ...]] = frozenset(),
-         ehc: bool = True, weight: float = 5.0) -> PlanResult:
+         ehc: bool = True, weight: float = 5.0,
+         plateau_limit: int | None = 5000) -> PlanResult:
     """Solve ``problem``. ``forbidden`` holds GroundAction keys (or actions) to leave out.
 
     ``ehc=False`` skips enforced hill-climbing and runs the complete weighted A*
-    (f = g + weight·h) directly.  Never raises for a search outcome: the status says it.
+    (f = g + weight·h) directly; EHC also hands over to it after a plateau of
+    ``plateau_limit`` evaluations (None: only when EHC fails, as FF).  Never raises for a
+    search outcome: the status says it.
     """
     stats = PlanStats()
     deadline = Deadline(time_limit)
@@ -89,7 +92,7 @@ def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
             return PlanResult(PlanStatus.UNSOLVABLE, None,
                               f"goal unreachable even ignoring delete effects: {atoms}", stats)
         t1 = time.perf_counter()
-        ops, search_stats = _search(task, deadline, ehc, weight, stats)
+        ops, search_stats = _search(task, deadline, ehc, weight, plateau_limit, stats)
         stats.search_time = time.perf_counter() - t1
     except TimeLimitReached:
         stats.ground_time = stats.ground_time or time.perf_counter() - t0
@@ -108,13 +111,14 @@ def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
 
 
 def _search(task: Task, deadline: Deadline, ehc: bool, weight: float,
-            stats: PlanStats) -> tuple[list[int] | None, SearchStats]:
+            plateau_limit: int | None, stats: PlanStats
+            ) -> tuple[list[int] | None, SearchStats]:
     search_stats = SearchStats()
     evaluate = make_hff(task)
     try:
         if ehc:
             stats.search = "ehc"
-            ops = enforced_hill_climbing(task, evaluate, deadline, search_stats)
+            ops = enforced_hill_climbing(task, evaluate, deadline, search_stats, plateau_limit)
             if ops is not None:
                 return ops, search_stats
             search_stats.ehc_failed = True

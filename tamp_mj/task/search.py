@@ -4,7 +4,9 @@ EHC (Hoffmann & Nebel 2001, sec. 4) commits to the first state, found breadth-fi
 the current one through helpful actions only, whose h_FF is strictly better.  It is fast
 but incomplete (helpful actions prune, and it never undoes a step), so when a
 breadth-first plateau search runs dry, FF starts over with a complete weighted-A* search
-(f = g + w·h, all applicable actions, duplicate detection), and so do we.
+(f = g + w·h, all applicable actions, duplicate detection), and so do we.  We also give
+up on EHC after a plateau of ``plateau_limit`` evaluations, since Python pays dearly for
+every evaluation.
 """
 
 from __future__ import annotations
@@ -58,12 +60,15 @@ def _path(parent: dict[State, tuple[State, int] | None], s: State) -> list[int]:
 
 
 def enforced_hill_climbing(task: Task, evaluate: Callable[..., Evaluation],
-                           deadline: Deadline, stats: SearchStats) -> list[int] | None:
-    """FF's EHC; None when a plateau search through helpful actions finds no better state."""
+                           deadline: Deadline, stats: SearchStats,
+                           plateau_limit: int | None = None) -> list[int] | None:
+    """FF's EHC; None when a plateau search through helpful actions finds no better state,
+    or (unlike FF) evaluates more than ``plateau_limit`` states without finding one: such
+    long plateaus are where the complete search is usually faster."""
     delete, add = task.delete, task.add
-    cache: dict[State, tuple[int, list[int]]] = {}
     goal = task.goal
     s = task.init
+    cache: dict[State, tuple[int, list[int]]] = {}
     h, helpful, _ = evaluate(s)
     stats.evaluated += 1
     plan: list[int] = []
@@ -73,7 +78,10 @@ def enforced_hill_climbing(task: Task, evaluate: Callable[..., Evaluation],
         parent: dict[State, tuple[State, int] | None] = {s: None}
         queue: deque[tuple[State, list[int]]] = deque([(s, helpful)])
         better: State | None = None
+        budget = INF if plateau_limit is None else stats.evaluated + plateau_limit
         while queue and better is None:
+            if stats.evaluated > budget:
+                return None
             cur, cur_helpful = queue.popleft()
             stats.expanded += 1
             for o in cur_helpful:

@@ -37,7 +37,7 @@
       <Rob>tiago</Rob>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
       <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
-      <Pose>-0.95 0.35 0.902 0 0 0 1</Pose>
+      <Pose>-0.95 0.40 0.902 0 0 0.7071068 0.7071068</Pose>
     </Place>
     <Pick robot="Tiago" object="redcan" region="counterB">
       <Obj>cokecan_2</Obj>
@@ -45,7 +45,7 @@
       <Link>arm_7_link</Link>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
       <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
-      <Pose>-0.95 0.35 0.902 0 0 0 1</Pose>
+      <Pose>-0.95 0.40 0.902 0 0 0.7071068 0.7071068</Pose>
     </Pick>
     <Place robot="Tiago" object="redcan" region="counterA">
       <Obj>cokecan_2</Obj>

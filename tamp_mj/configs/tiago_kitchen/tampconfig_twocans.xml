@@ -38,23 +38,23 @@
       <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
       <Graspconf grasp="top">0.900 0.500 0.930 0.620 0.570 0.825 0.110 0.500 1.000</Graspconf>
     </Place>
-    <!-- grey can: a top grasp with the fingers closing along the robot's forward axis
-         (an IK solution written as controls); the region configuration has the torso at
-         0.500, since at 0.300 the can held this way touches the torso -->
+    <!-- grey can: the red can's top grasp moved 13 cm along x (same gripper orientation,
+         so the can sits in the hand as the red one does; an IK solution written as
+         controls) -->
     <Pick robot="Tiago" object="greycan" region="counterA">
       <Obj>cokecan_1</Obj>
       <Rob>tiago</Rob>
       <Link>arm_7_link</Link>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
-      <Regioncontrols>0.500 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
-      <Graspconf grasp="top">1.000 0.564 0.863 0.781 0.491 0.219 0.928 0.777 1.000</Graspconf>
+      <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
+      <Graspconf grasp="top">0.959 0.426 0.906 0.616 0.558 0.829 0.115 0.451 1.000</Graspconf>
     </Pick>
     <Place robot="Tiago" object="greycan" region="counterB">
       <Obj>cokecan_1</Obj>
       <Rob>tiago</Rob>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
-      <Regioncontrols>0.500 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
-      <Graspconf grasp="top">1.000 0.564 0.863 0.781 0.491 0.219 0.928 0.777 1.000</Graspconf>
+      <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
+      <Graspconf grasp="top">0.959 0.426 0.906 0.616 0.558 0.829 0.115 0.451 1.000</Graspconf>
     </Place>
     <Move robot="Tiago" region_from="counterA" region_to="counterB">
       <Rob>tiago</Rob>
@@ -84,15 +84,15 @@
       <Rob>tiago</Rob>
       <Link>arm_7_link</Link>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
-      <Regioncontrols>0.500 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
-      <Graspconf grasp="top">1.000 0.564 0.863 0.781 0.491 0.219 0.928 0.777 1.000</Graspconf>
+      <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
+      <Graspconf grasp="top">0.959 0.426 0.906 0.616 0.558 0.829 0.115 0.451 1.000</Graspconf>
     </Pick>
     <Place robot="Tiago" object="greycan" region="counterA">
       <Obj>cokecan_1</Obj>
       <Rob>tiago</Rob>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
-      <Regioncontrols>0.500 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
-      <Graspconf grasp="top">1.000 0.564 0.863 0.781 0.491 0.219 0.928 0.777 1.000</Graspconf>
+      <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
+      <Graspconf grasp="top">0.959 0.426 0.906 0.616 0.558 0.829 0.115 0.451 1.000</Graspconf>
     </Place>
   </Actions>
 </Config>

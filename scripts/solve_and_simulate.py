@@ -1,0 +1,165 @@
+"""Solve a kitchen task instance, replay it under MuJoCo dynamics and film it (``make demo``).
+
+    python scripts/solve_and_simulate.py [INSTANCE | CONFIG.xml] [--seed N] [--no-video]
+    python scripts/solve_and_simulate.py --all [--no-video]
+
+INSTANCE is a name from :mod:`tamp_mj.instances` (default: the paper's ``redcan``); a path
+to any TAMP configuration works too. Writes ``plan.txt``, ``taskfile.xml``, ``report.json``
+(the client's report plus the execution check), ``video.mp4`` and ``keyframes.png`` into
+``OUT/<name>/`` (default ``out/``), which is never overwritten without ``--force``. Prints the
+plan, the time per stage and the execution check; ``--all`` runs every instance and prints
+a table. Exit 0 when every run ends as its instance expects (solved and executed, or
+infeasible with the documented reason), 1 when one does not, 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from tamp_mj.commands.solve import prepare_outdir
+from tamp_mj.errors import TampError
+from tamp_mj.instances import DEFAULT_INSTANCE, INSTANCES, Instance, get_instance
+
+#: Video settings: small enough that the demo (solve, replay and encoding) takes well under
+#: two minutes on a laptop CPU; the replay is filmed in simulated time.
+VIDEO_FPS = 20
+VIDEO_SIZE = (640, 480)
+
+
+@dataclass(slots=True)
+class Outcome:
+    """One row of the summary table."""
+
+    name: str
+    plan_length: int
+    status: str
+    planning_time: float
+    sim: str  # "ok", "FAILED", "-" (not simulated)
+    position_error: float | None  # m, worst moved object against the planned place pose
+    orientation_error: float | None  # deg
+    as_expected: bool
+    wall_time: float
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    names = ", ".join(inst.name for inst in INSTANCES)
+    parser = argparse.ArgumentParser(
+        description="Solve a TAMP instance, simulate the plan and film it.",
+        epilog=f"instances: {names}",
+    )
+    parser.add_argument("target", nargs="?", default=DEFAULT_INSTANCE,
+                        help=f"instance name or TAMP configuration file (default {DEFAULT_INSTANCE})")
+    parser.add_argument("--all", action="store_true", help="run every instance, print a table")
+    parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument("--no-video", action="store_true",
+                        help="skip video.mp4 and keyframes.png (much faster)")
+    parser.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    parser.add_argument("--out", type=Path, default=Path("out"),
+                        help="output root; each run writes OUT/<name>/ (default out)")
+    return parser.parse_args(argv)
+
+
+def resolve_target(target: str) -> Instance:
+    """A registered instance, or an ad-hoc one for a configuration file's path."""
+    path = Path(target)
+    if path.suffix == ".xml" or path.exists():
+        if not path.is_file():
+            raise TampError(f"configuration file not found: {path}")
+        return Instance(path.stem, path, f"configuration {path}")
+    return get_instance(target)
+
+
+def run_instance(inst: Instance, outdir: Path, *, seed: int, video: bool) -> Outcome:
+    """Solve, write the plan files, simulate (filming when ``video``) and summarize."""
+    from tamp_mj.sim import simulate
+    from tamp_mj.tamp import solve
+    from tamp_mj.taskfile import write_taskfile
+
+    t0 = time.perf_counter()
+    print(f"== {inst.name}: {inst.description}")
+    result = solve(inst.config, seed=seed)
+    report: dict[str, object] = {"instance": inst.name, "config": str(inst.config.resolve()),
+                                 **result.to_dict()}
+    t = result.times
+    print(f"   planning (s): task {t.task_planning:.3f}, grasp selection/IK "
+          f"{t.grasp_selection:.3f}, motion {t.motion_planning:.3f}, simplification "
+          f"{t.simplification:.3f}, scene loading {t.validation:.3f}, total {t.total:.3f}")
+    plan_length = len(result.plan or [])
+    sim, pos_err, ang_err, executed = "-", None, None, False
+    if result.ok:
+        assert result.task_plan is not None
+        (outdir / "plan.txt").write_text(result.plan_text())
+        write_taskfile(result.task_plan, outdir / "taskfile.xml")
+        print("   plan:")
+        for action in result.actions:
+            print(f"     {action.action}  [{action.chosen}]")
+        execution = simulate(
+            result.task_plan, video=outdir / "video.mp4" if video else None,
+            keyframes=outdir / "keyframes.png" if video else None,
+            width=VIDEO_SIZE[0], height=VIDEO_SIZE[1], fps=VIDEO_FPS,
+        )
+        report["execution"] = execution.to_dict()
+        executed = execution.success
+        sim = "ok" if executed else "FAILED"
+        moved = [o for o in execution.objects if o.moved]
+        if moved:
+            pos_err = max(o.position_error for o in moved)
+            ang_err = math.degrees(max(o.orientation_error for o in moved))
+        for o in moved:
+            x, y, z = o.final.pos
+            print(f"   {o.name} ended at ({x:.3f}, {y:.3f}, {z:.3f}), "
+                  f"{o.position_error * 1000:.1f} mm / "
+                  f"{math.degrees(o.orientation_error):.1f} deg from the planned place pose")
+        print(f"   execution ({execution.sim_time:.1f} s simulated, {execution.wall_time:.1f} s "
+              "wall): " + ("ok" if executed else "FAILED: " + "; ".join(execution.reasons)))
+    else:
+        print(f"   {result.status.value}: {result.reason}")
+    (outdir / "report.json").write_text(json.dumps(report, indent=2) + "\n")
+    if inst.feasible:
+        as_expected = executed
+    else:
+        as_expected = not result.ok and inst.failure is not None and inst.failure in result.reason
+        print("   infeasible " + ("as documented" if as_expected
+                                  else f"NOT as documented (expected: {inst.failure})"))
+    print(f"   wrote {outdir}/")
+    return Outcome(inst.name, plan_length, result.status.value, t.total, sim, pos_err, ang_err,
+                   as_expected, time.perf_counter() - t0)
+
+
+def print_table(rows: list[Outcome]) -> None:
+    header = (f"{'instance':<16} {'steps':>5} {'status':<16} {'plan s':>7} {'sim':<6} "
+              f"{'pos mm':>7} {'deg':>5} {'wall s':>7}  expected?")
+    print(header)
+    print("-" * len(header))
+    for r in rows:
+        pos = f"{r.position_error * 1000:7.1f}" if r.position_error is not None else f"{'-':>7}"
+        ang = f"{r.orientation_error:5.1f}" if r.orientation_error is not None else f"{'-':>5}"
+        print(f"{r.name:<16} {r.plan_length:>5} {r.status:<16} {r.planning_time:7.2f} "
+              f"{r.sim:<6} {pos} {ang} {r.wall_time:7.1f}  {'yes' if r.as_expected else 'NO'}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    try:
+        targets = list(INSTANCES) if args.all else [resolve_target(args.target)]
+        outdirs = [args.out / inst.name for inst in targets]
+        for outdir in outdirs:  # refuse before any work is done
+            prepare_outdir(outdir, force=args.force)
+        rows = [run_instance(inst, outdir, seed=args.seed, video=not args.no_video)
+                for inst, outdir in zip(targets, outdirs, strict=True)]
+    except TampError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if args.all:
+        print_table(rows)
+    return 0 if all(r.as_expected for r in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
