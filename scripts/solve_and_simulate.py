@@ -54,7 +54,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         epilog=f"instances: {names}",
     )
     parser.add_argument("target", nargs="?", default=DEFAULT_INSTANCE,
-                        help=f"instance name or TAMP configuration file (default {DEFAULT_INSTANCE})")
+                        help="instance name or TAMP configuration file "
+                        f"(default {DEFAULT_INSTANCE})")
     parser.add_argument("--all", action="store_true", help="run every instance, print a table")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("--no-video", action="store_true",

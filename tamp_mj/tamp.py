@@ -10,10 +10,14 @@ grounded in the element of the TAMP configuration that names it:
   ``Graspconf`` elements, or, when there are none, inverse-kinematics solutions for the tool
   site at ``Grasptransf`` transforms of the object pose (``Pose``, else the object's current
   pose), or at lateral and top grasps of the object's cylinder when no transform is given.
-* **PLACE**: the same with the place candidates (those named like the grasp used at pick
-  first, when any is), or IK at ``Pose`` (object pose times the grasp used at pick), or at
-  seeded samples of ``Poseregion`` (x, y uniform, the region's upright orientation turned
-  by a uniform yaw); the object is detached at the place configuration.
+* **PLACE**: the same with the place candidates (only those named like the grasp used at
+  pick, when any is), or IK at ``Pose`` (object pose times the grasp used at pick), or at
+  seeded samples of ``Poseregion`` (x, y uniform, z and orientation as given); the object
+  is detached at the place configuration. For ``Pose`` and ``Poseregion`` the object may
+  also be turned about the vertical (first not at all, then by the robot's own turn since
+  the grasp, then in 30 degree steps around that): an upright object stays upright, and a
+  grasp that cannot be repeated at the place often can be after such a turn. The report
+  gives the pose the object was left at.
 * **MOVE**: the element's (base) control set, from its ``from`` to its ``to``
   configuration.
 
@@ -35,12 +39,16 @@ found, the task planner is run again with that ground action forbidden, for at m
 ``max_rounds`` task plans; every round starts again from the initial state. The result
 says which action failed in each round and why.
 
-Randomness: motion query ``k`` of a solve uses seed ``seed * 1000 + k``; IK restarts and
-region samples draw from generators seeded with ``(seed, k)``. A seed gives the same result.
+The initial robot configuration is the ``Robot`` element's controls mapped through its
+control file, every joint that file does not control at the file's offsets (as in Kautham).
+
+Randomness: query ``k`` of a solve (motion or IK) uses seed ``seed * 1000 + k``; region
+samples draw from a generator seeded with ``(seed, k)``. A seed gives the same result.
 """
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -54,6 +62,7 @@ from tamp_mj.config import (
     ActionMatch,
     ActionSpec,
     Controls,
+    FileRef,
     TampConfig,
     is_stay,
     parse_config,
@@ -73,6 +82,10 @@ if TYPE_CHECKING:
     from tamp_mj.world import World
 
 DEFAULT_MAX_ROUNDS = 8
+#: Height (m) above a Pose or Poseregion sample at which an object is let go: IK is only
+#: accurate to a few millimetres, and an object pressed into its support would be a
+#: collision under dynamics.
+RELEASE_HEIGHT = 0.005
 #: Poseregion samples tried per Place (each solved by IK).
 REGION_SAMPLES = 24
 _SAME_CONFIG = 1e-6
@@ -90,6 +103,8 @@ MIN_APPROACH_DISTANCE = 0.05
 _MAX_OFFSET_JOINT_CHANGE = 0.8
 
 
+#: A tool pose moved by a distance (m): how the tool leaves a grasp or place configuration.
+Offset = Callable[[Pose, float], Pose]
 #: IK step (m) when following an offset: one solve per step, each seeded by the last.
 _OFFSET_STEP = 0.05
 
@@ -294,10 +309,9 @@ class _Client:
 
     # ---- state ----------------------------------------------------------------------------
 
-    def control_set(self, spec_or_ref: Any) -> ControlSet:
+    def control_set(self, ref: FileRef | None) -> ControlSet:
         from tamp_mj.controls import load_control_set
 
-        ref = spec_or_ref
         if ref is None:
             raise TampError("an action has no <Cont> control file")
         if ref.path not in self.control_sets:
@@ -358,9 +372,10 @@ class _Client:
     # ---- motions --------------------------------------------------------------------------
 
     def motion(self, cset: ControlSet, start: np.ndarray, goal: np.ndarray, purpose: str,
-               report: ActionReport) -> MotionResult:
+               report: ActionReport, *, share: float = 1.0) -> MotionResult:
         """Plan with the largest clearance both ends allow (paths that keep away from the
-        scene survive tracking errors); at contact distance when none does or that fails."""
+        scene survive tracking errors); at contact distance when none does or that fails.
+        ``share`` of the time limit is given to the query at contact distance."""
         from tamp_mj.motion import plan_motion
 
         worlds: list[Any] = [self.world]
@@ -370,8 +385,7 @@ class _Client:
                 break
         for world in worlds:
             # with clearance it is only worth a short try: the exact world is the fallback
-            limit = self.time_limit if world is self.world else CLEARANCE_TIME_SHARE * (
-                self.time_limit)
+            limit = self.time_limit * (share if world is self.world else CLEARANCE_TIME_SHARE)
             result = plan_motion(world, cset, start, goal, planner=self.planner,
                                  time_limit=limit, seed=self.next_seed())
             self.times.motion_planning += result.plan_time
@@ -388,20 +402,30 @@ class _Client:
         return result
 
     def reach(self, cset: ControlSet, q_far: np.ndarray, q_near: np.ndarray,
-              offset: Callable[[Pose, float], Pose], purpose: str, report: ActionReport,
+              offsets: tuple[Offset, ...], purpose: str, report: ActionReport,
               *, outward: bool) -> tuple[np.ndarray | None, str]:
         """Path between a region configuration (``q_far``) and a grasp or place one
-        (``q_near``), or None and why. It passes through the configuration where the tool is
-        at ``offset`` of its pose at ``q_near``, so the stretch next to ``q_near`` is a short
-        straight move of the tool and the rest can keep clear of the scene; without that
+        (``q_near``), or None and why. It passes through a configuration where the tool is
+        at an offset of its pose at ``q_near`` (the first of ``offsets`` that ends clear of the
+        scene, else the first that exists), so the stretch next to ``q_near`` is a short
+        straight move of the tool and the rest can keep clear of the scene; without such a
         configuration (no IK solution, no path) it is one plain motion."""
-        q_mid = self.offset_config(cset, q_near, offset)
+        q_mid = None
+        for offset in offsets:
+            q = self.offset_config(cset, q_near, offset)
+            if q is not None and self.clear and self.clear[-1].is_valid(q):
+                q_mid = q
+                break
+            q_mid = q if q_mid is None else q_mid
         if q_mid is not None:
             legs = ([(q_near, q_mid, f"{purpose}-first"), (q_mid, q_far, purpose)] if outward
                     else [(q_far, q_mid, purpose), (q_mid, q_near, f"{purpose}-final")])
             paths: list[np.ndarray] = []
             for a, b, label in legs:
-                result = self.motion(cset, a, b, label, report)
+                # the short leg is meant to be straight: no long search when it is not
+                near = label != purpose
+                result = self.motion(cset, a, b, label, report,
+                                     share=CLEARANCE_TIME_SHARE if near else 1.0)
                 if result.path is None:
                     break
                 paths.append(result.path)
@@ -411,8 +435,8 @@ class _Client:
         result = self.motion(cset, a, b, purpose, report)
         return result.path, "" if result.ok else result.status.value
 
-    def offset_config(self, cset: ControlSet, q: np.ndarray,
-                      offset: Callable[[Pose, float], Pose]) -> np.ndarray | None:
+    def offset_config(self, cset: ControlSet, q: np.ndarray, offset: Offset
+                      ) -> np.ndarray | None:
         """IK for the tool at ``offset`` of its pose at ``q``, followed from ``q`` in small
         steps without restarts (so the arm keeps its posture) up to APPROACH_DISTANCE, or as
         far as the arm gets beyond MIN_APPROACH_DISTANCE; None when it gets less far."""
@@ -434,15 +458,19 @@ class _Client:
 
     def connect(self, cset: ControlSet, q: np.ndarray, start: np.ndarray, pieces: list[_Piece],
                 report: ActionReport, held: _Held | None) -> np.ndarray:
-        """Move from the current ``q`` to the action's ``start`` when they differ."""
-        if np.max(np.abs(q - start)) <= _SAME_CONFIG:
-            return start
+        """Move from the current ``q`` to the action's ``start`` when they differ; returns
+        where the robot then is (``q`` itself when it is ``start`` up to a full yaw turn)."""
+        gap = np.abs(q - start)
+        gap[2] = abs(float(np.angle(np.exp(1j * (q[2] - start[2])))))  # yaw is an angle
+        if np.max(gap) <= _SAME_CONFIG:
+            return q
         result = self.motion(cset, q, start, "connect", report)
         if not result.ok:
             raise GroundingFailure(f"cannot reach the action's start configuration: "
                                    f"{result.status.value} ({result.message})")
         self.add(pieces, result.path, held, report.action)
-        return start
+        assert result.path is not None
+        return result.path[-1].copy()  # the same configuration, yaw as the path has it
 
     @staticmethod
     def add(pieces: list[_Piece], path: np.ndarray | None, held: _Held | None,
@@ -497,10 +525,11 @@ class _Client:
             return
         tool_in_object = held.relative.inverse() * self.link_to_tool(held.link, q_region)
         yaws = upright_yaws(float(q_region[2]) - held.base_yaw)
+        drop = np.array([0.0, 0.0, RELEASE_HEIGHT])
         if spec.pose is not None:
             given = spec.pose.pose
             for yaw in yaws:
-                pose = Pose(given.pos, quat_mul(yaw_to_quat(yaw), given.quat))
+                pose = Pose(given.pos + drop, quat_mul(yaw_to_quat(yaw), given.quat))
                 yield (_yaw_name("pose", yaw), "ik-pose",
                        self.ik(cset, pose * tool_in_object, q_region))
         region = spec.pose_region
@@ -512,7 +541,7 @@ class _Client:
             x = rng.uniform(region.xmin, region.xmax)
             y = rng.uniform(region.ymin, region.ymax)
             yaw = yaws[i % len(yaws)]
-            pose = Pose(np.array([x, y, region.z]), quat_mul(yaw_to_quat(yaw), upright))
+            pose = Pose(np.array([x, y, region.z]) + drop, quat_mul(yaw_to_quat(yaw), upright))
             yield (_yaw_name(f"region{i}", yaw), "ik-region",
                    self.ik(cset, pose * tool_in_object, q_region))
 
@@ -558,18 +587,19 @@ class _Client:
         obj = resolve_object(spec, self.config, self.world)
         link = resolve_link(spec.link, self.world)
         q_region = self.config_of(cset, spec.region_controls, q)
-        q = self.connect(cset, q, q_region, pieces, report, None)
+        q_region = self.connect(cset, q, q_region, pieces, report, None)
         for name, q_grasp in self.first_feasible(
             self.pick_candidates(spec, cset, obj, q_region), report
         ):
-            approach, why = self.reach(cset, q_region, q_grasp, back_off, "approach", report,
+            approach, why = self.reach(cset, q_region, q_grasp, (back_off,), "approach", report,
                                        outward=False)
             if approach is None:
                 report.candidates[-1].outcome = f"no path: {why}"
                 continue
             relative = self.attach(obj, link, q_grasp)
             grasped = _Held(obj, link, name, relative, float(q_grasp[2]))
-            retreat, why = self.reach(cset, q_region, q_grasp, lift, "retreat", report,
+            retreat, why = self.reach(cset, q_region, q_grasp, (lift, back_off), "retreat",
+                                      report,
                                       outward=True)
             if retreat is None:
                 self.detach(obj, q_grasp)
@@ -591,17 +621,19 @@ class _Client:
             raise GroundingFailure("the Place has no <Regioncontrols>")
         cset = self.control_set(spec.control_file)
         q_region = self.config_of(cset, spec.region_controls, q)
-        q = self.connect(cset, q, q_region, pieces, report, held)
+        q_region = self.connect(cset, q, q_region, pieces, report, held)
         for name, q_place in self.first_feasible(
             self.place_candidates(spec, cset, held, q_region), report
         ):
-            approach, why = self.reach(cset, q_region, q_place, lift, "approach", report,
+            approach, why = self.reach(cset, q_region, q_place, (lift, back_off), "approach",
+                                       report,
                                        outward=False)
             if approach is None:
                 report.candidates[-1].outcome = f"no path: {why}"
                 continue
             self.detach(obj, q_place)
-            retreat, why = self.reach(cset, q_region, q_place, back_off, "retreat", report,
+            retreat, why = self.reach(cset, q_region, q_place, (back_off, lift), "retreat",
+                                      report,
                                       outward=True)
             if retreat is None:
                 self.attach(obj, held.link, q_place)
@@ -621,13 +653,14 @@ class _Client:
         cset = self.control_set(match.spec.control_file)
         q_from = self.config_of(cset, match.from_controls, q)
         q_to = self.config_of(cset, match.to_controls, q)
-        q = self.connect(cset, q, q_from, pieces, report, held)
+        q_from = self.connect(cset, q, q_from, pieces, report, held)
         result = self.motion(cset, q_from, q_to, "move", report)
         if not result.ok:
             raise GroundingFailure(f"no base path: {result.status.value} ({result.message})")
         self.add(pieces, result.path, held, report.action)
         report.chosen = "to" if not match.reversed else "to (Move used in reverse)"
-        return q_to, held
+        assert result.path is not None
+        return result.path[-1].copy(), held  # a wrapped yaw stays as the path left it
 
     def ground(self, plan: list[GroundAction]) -> tuple[list[_Piece], RoundReport]:
         """Ground a whole task plan from the initial state."""
@@ -662,7 +695,8 @@ class _Client:
 
 
 def clearance_world(scene: Path, clearance: float) -> World:
-    """``World.load(scene, clearance=clearance)`` that keeps the clearance for every geom.
+    """``World.load(scene, clearance=clearance)`` that keeps the clearance for every geom
+    (cached per scene file version: the client resets a world's state before using it).
 
     World sets the margins after compiling, but MuJoCo's midphase prunes geom pairs of
     multi-geom bodies with bounding boxes computed at compile time, so a margin added later
@@ -670,17 +704,22 @@ def clearance_world(scene: Path, clearance: float) -> World:
     of the scene with the margin on every geom inflates those boxes; World then sets the
     margins it wants (0 for the robot's own pairs) as usual.
     """
+    return _clearance_world(str(scene.resolve()), scene.stat().st_mtime_ns, clearance)
+
+
+@functools.lru_cache(maxsize=8)
+def _clearance_world(scene: str, mtime_ns: int, clearance: float) -> World:
     import tempfile
 
     import mujoco
 
     from tamp_mj.world import World
 
-    spec = mujoco.MjSpec.from_file(str(scene))
+    spec = mujoco.MjSpec.from_file(scene)
     for geom in spec.geoms:
         geom.margin = max(float(geom.margin), clearance)
     with tempfile.TemporaryDirectory() as folder:
-        inflated = Path(folder) / scene.name
+        inflated = Path(folder) / Path(scene).name
         inflated.write_text(spec.to_xml())
         return World.load(inflated, clearance=clearance)
 
@@ -813,6 +852,8 @@ def _segments(pieces: list[_Piece]) -> list[Segment]:
             (piece.kind == "transfer" and (last.object, last.link) == (piece.object, piece.link))
             or last.action == piece.action
         )
+        if last is not None and np.max(np.abs(last.path[-1] - piece.path[0])) > 1e-6:
+            raise TampError(f"internal: {piece.action} starts away from where the robot is")
         if last is not None and joinable:
             last.path = np.vstack([last.path, piece.path[1:]])
             if piece.action not in last.action:

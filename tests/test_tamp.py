@@ -105,6 +105,8 @@ def test_paper_kitchen_task_solves_and_round_trips(tmp_path: Path) -> None:
     assert kinds == [("transit", None), ("transfer", "cokecan_2"), ("transit", None)]
     for before, after in zip(result.segments, result.segments[1:], strict=False):
         np.testing.assert_allclose(before.path[-1], after.path[0])  # state carries over
+    for segment in result.segments:  # no jumps inside a segment (yaw unwrapped too)
+        assert np.max(np.abs(np.diff(segment.path, axis=0))) <= 0.05 + 1e-9
     # the can ends on counter B where the top grasp releases it (kitchen_facts.md §6.1)
     can = result.final_objects["cokecan_2"]
     assert np.linalg.norm(can.pos[:2] - [-0.935, 0.268]) < 0.03
@@ -118,7 +120,10 @@ def test_paper_kitchen_task_solves_and_round_trips(tmp_path: Path) -> None:
         (s.kind, s.object, s.link) for s in result.segments
     ]
     for a, b in zip(back.segments, result.segments, strict=True):
-        np.testing.assert_allclose(a.path, b.path, atol=1e-9)
+        np.testing.assert_allclose(np.delete(a.path, 2, axis=1), np.delete(b.path, 2, axis=1),
+                                   atol=1e-9)
+        yaw_error = np.angle(np.exp(1j * (a.path[:, 2] - b.path[:, 2])))  # yaw is an angle
+        np.testing.assert_allclose(yaw_error, 0.0, atol=1e-9)
     np.testing.assert_allclose(back.initial_objects["cokecan_2"].pos, [1.17, -0.40, 0.902])
 
 

@@ -193,3 +193,22 @@ def test_validator_reports_the_failing_step() -> None:
     assert not bad.valid and bad.failed_step == 0 and "(at ?a)" in bad.message
     short = validate_plan(d, p, [GroundAction("go", ("r1", "r2"))])
     assert not short.valid and "goal (visited r3)" in short.message
+
+
+def test_numpy_explorer_matches_the_python_one() -> None:
+    rooms = [f"r{i}" for i in range(12)]
+    doors = " ".join(f"(door {a} {b}) (door {b} {a})"
+                     for a, b in zip(rooms, rooms[1:] + rooms[:1], strict=True))
+    d = parse_domain(ROOMS)
+    p = parse_problem(f"(define (problem p) (:domain rooms) (:objects {' '.join(rooms)} - room)"
+                      f" (:init (at r0) {doors}) (:goal (and (visited r5) (visited r9)"
+                      " (visited r0))))", d)
+    task = ground_task(d, p)
+    py, vec = make_hff(task, use_numpy=False), make_hff(task, use_numpy=True)
+    # relaxed: 5 steps r0 -> r5, 3 steps r0 -> r9 the other way, 1 step back into r0
+    assert py(task.init)[0] == 9
+    state = task.init
+    for step in range(8):
+        expected = py(state)
+        assert vec(state) == expected
+        state = task.apply(state, expected[2][step % len(expected[2])])

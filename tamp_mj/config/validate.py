@@ -217,6 +217,13 @@ class _Checker:
         from tamp_mj.world import World
 
         ref = self.config.scene
+        if ref is not None and ref.source.element == "kautham" and not ref.path.is_file():
+            self.add(ref.source.error(
+                f"scene file not found: {ref.path}. In Kautham files <kautham> names a Kautham "
+                "problem; tamp-mj needs a MuJoCo (MJCF) scene: add <scene name=\"scene.xml\"/> "
+                "to <Problemfiles> (paths are relative to the configuration file)"
+            ))
+            return
         if not self.file_exists(ref, "scene file"):
             return
         assert ref is not None

@@ -5,8 +5,8 @@ count of its unreached preconditions and fires when it drops to zero, so each
 (fact, operator) pair is touched once and nothing is re-grounded.  The relaxed plan is
 extracted as FF does (top layer down, easiest achiever first, add effects marked true at
 i and i-1), and the helpful actions are the operators applicable in the state that add a
-layer-1 subgoal, the relaxed plan's own first-layer actions first.  The applicable
-operators come out of the first layer for free and drive successor generation.  Added-goal deletion (FF's EHC pruning, sec. 4.3) is optional per
+layer-1 subgoal.  The applicable operators come out of the first layer for free and drive
+successor generation.  Added-goal deletion (FF's EHC pruning, sec. 4.3) is optional per
 call.
 
 Large tasks (many precondition entries) explore with NumPy, one vectorised step per layer;
@@ -29,7 +29,7 @@ Evaluation = tuple[int, list[int], list[int]]
 _Explored = tuple[Sequence[int], Sequence[int], int, list[int]]
 
 #: precondition entries above which the NumPy explorer is used
-NUMPY_THRESHOLD = 20000
+NUMPY_THRESHOLD = 6000
 
 
 def make_hff(task: Task, use_numpy: bool | None = None,
@@ -71,7 +71,6 @@ def make_hff(task: Task, use_numpy: bool | None = None,
                 marked.add(g)
                 goals_at[lg].append(g)
         true_at: set[int] = set()
-        first: list[int] = []  # relaxed-plan actions of layer 0
         h = 0
         for i in range(top, 0, -1):
             below = i - 1
@@ -101,13 +100,8 @@ def make_hff(task: Task, use_numpy: bool | None = None,
                 for a in add[best]:
                     true_at.add(a * stride + i)
                     true_at.add(a * stride + below)
-                if not below:
-                    first.append(best)
-        # relaxed-plan actions first: the likeliest improvement is found earliest
         layer1 = set(goals_at[1])
-        chosen = set(first)
-        helpful = first + [o for o in applicable
-                           if o not in chosen and not layer1.isdisjoint(add_sets[o])]
+        helpful = [o for o in applicable if not layer1.isdisjoint(add_sets[o])]
         return h, helpful, applicable
 
     return evaluate
@@ -215,8 +209,8 @@ def _numpy_explorer(task: Task, goal_set: frozenset[int]
             adds = adds[level[adds] < 0]
             nxt = layer + 1
             if adds.size:
-                new = np.unique(adds)
-                level[new] = nxt
+                level[adds] = nxt
+                new = np.flatnonzero(level == nxt)
             done = bool((level[goal] >= 0).all())
             if done or not adds.size:
                 codes = np.where(op_layer >= 0, ~op_layer, 1).tolist()

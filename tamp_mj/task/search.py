@@ -111,36 +111,53 @@ def enforced_hill_climbing(task: Task, evaluate: Callable[..., Evaluation],
 
 def best_first(task: Task, evaluate: Callable[..., Evaluation], deadline: Deadline,
                stats: SearchStats, weight: float = 5.0) -> list[int] | None:
-    """Weighted A* (f = g + weight·h) with duplicate detection; None when exhausted."""
+    """Weighted A* (f = g + weight·h) with duplicate detection; None when exhausted.
+
+    Two open lists, popped in turn: all states, and those reached by a helpful action of
+    their parent (Fast Downward's preferred-operator queue).  Every state is in the first,
+    so the search stays complete; the second keeps FF's guidance when EHC has failed.
+    """
     delete, add = task.delete, task.add
-    h, _, applicable = evaluate(task.init)
+    h, helpful, applicable = evaluate(task.init)
     stats.evaluated += 1
     if h >= INF:
         return None
     if not h:
         return []
     parent: dict[State, tuple[State, int] | None] = {task.init: None}
-    succ: dict[State, list[int]] = {task.init: applicable}
+    succ: dict[State, tuple[list[int], frozenset[int]]] = {
+        task.init: (applicable, frozenset(helpful))}
     tie = 0
-    heap: list[tuple[float, int, int, int, State]] = [(weight * h, h, tie, 0, task.init)]
-    while heap:
-        _, _, _, g, s = heapq.heappop(heap)
+    start = (weight * h, h, tie, 0, task.init)
+    queues: tuple[list[tuple[float, int, int, int, State]], ...] = ([start], [start])
+    turn = 0
+    while queues[0]:
+        turn ^= 1
+        queue = queues[turn] if queues[1] else queues[0]
+        _, _, _, g, s = heapq.heappop(queue)
+        entry = succ.pop(s, None)
+        if entry is None:
+            continue  # already expanded from the other queue
         stats.expanded += 1
         ng = g + 1
-        for o in succ.pop(s):
+        ops, preferred = entry
+        for o in ops:
             nxt = (s - delete[o]) | add[o]
             if nxt in parent:
                 continue
             parent[nxt] = (s, o)
             stats.generated += 1
             deadline.check()
-            hn, _, app = evaluate(nxt)
+            hn, hh, app = evaluate(nxt)
             stats.evaluated += 1
             if hn >= INF:
                 continue
             if not hn:
                 return _path(parent, nxt)
-            succ[nxt] = app
+            succ[nxt] = (app, frozenset(hh))
             tie += 1
-            heapq.heappush(heap, (ng + weight * hn, hn, tie, ng, nxt))
+            node = (ng + weight * hn, hn, tie, ng, nxt)
+            heapq.heappush(queues[0], node)
+            if o in preferred:
+                heapq.heappush(queues[1], node)
     return None

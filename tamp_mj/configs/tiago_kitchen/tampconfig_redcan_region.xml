@@ -5,7 +5,9 @@
      jar).
      The client samples object poses in it (seeded: x, y uniform, upright with a yaw), keeps
      the first one with a collision-free IK solution for the grasp used at the pick and a
-     path to it, and detaches the can there.
+     path to it, and detaches the can there. The region's orientation is the can turned 90
+     degrees about the vertical, as the robot turned between the counters: tried first, it
+     keeps the top grasp where it was relative to the robot (the can itself is symmetric).
      Poses: x y z qx qy qz qw; Poseregion: xmin xmax ymin ymax z qx qy qz qw. -->
 <Config>
   <Problemfiles>
@@ -40,7 +42,7 @@
       <Rob>tiago</Rob>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
       <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
-      <Poseregion>-1.05 -0.85 0.25 0.45 0.902 0 0 0 1</Poseregion>
+      <Poseregion>-1.05 -0.85 0.25 0.45 0.902 0 0 0.7071068 0.7071068</Poseregion>
     </Place>
     <!-- taking the can back: picked where it is, by IK, and put back by its initial pose -->
     <Pick robot="Tiago" object="redcan" region="counterB">
