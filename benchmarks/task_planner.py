@@ -4,8 +4,9 @@ For every ``DIR/<domain>/instance-*.pddl`` (with ``DIR/<domain>/domain.pddl``) i
 our planner in-process (parse + ground + search) and as a whole ``tamp-mj plan`` process,
 pyperplan ``-H hff -s ehs`` and ``-s gbf`` as processes (each with ``--limit``), validates
 our plans, and prints a table and the target ratios.  Pyperplan runs on copies of the
-problems (it writes ``.soln`` files next to them).  ``--save``/``--load`` keep pyperplan's
-results in a JSON file so a later run can reuse them.
+problems (it writes ``.soln`` files next to them).  ``--save`` writes all measurements to a
+JSON file; ``--load`` (repeatable) reuses earlier ones, so the slow pyperplan runs and ours
+can be measured separately and summarised together.
 
     .venv/bin/python benchmarks/task_planner.py [--dir DIR] [--limit 60] [--skip-pyperplan]
 """
@@ -86,8 +87,9 @@ def main() -> int:
     ap.add_argument("--limit", type=float, default=60.0, help="seconds per problem and planner")
     ap.add_argument("--skip-pyperplan", action="store_true", help="only run our planner")
     ap.add_argument("--skip-ours", action="store_true", help="only run pyperplan (with --save)")
-    ap.add_argument("--save", type=Path, help="write pyperplan's results to this JSON file")
-    ap.add_argument("--load", type=Path, help="reuse pyperplan's results from this JSON file")
+    ap.add_argument("--save", type=Path, help="write all measurements to this JSON file")
+    ap.add_argument("--load", type=Path, action="append", default=[],
+                    help="reuse measurements from this JSON file (repeatable)")
     ap.add_argument("--domains", nargs="*", help="only these domain folders")
     args = ap.parse_args()
     if not args.dir.is_dir():
@@ -100,9 +102,10 @@ def main() -> int:
             for row in csv.DictReader(fh):
                 ff[(row["domain"], row["problem"])] = (float(row["ff23_s"]),
                                                        int(row["ff23_plan_len"]))
-    pyper: dict[str, dict[str, dict[str, object]]] = {}
-    if args.load is not None:
-        pyper = json.loads(args.load.read_text())
+    known: dict[str, dict[str, dict[str, object]]] = {}
+    for path in args.load:
+        for key, runs in json.loads(path.read_text()).items():
+            known.setdefault(key, {}).update(runs)
     rows = []
     tmp = Path(tempfile.mkdtemp(prefix="tamp_bench_"))
     try:
@@ -112,22 +115,23 @@ def main() -> int:
             domain = ddir / "domain.pddl"
             for prob in _instances(ddir, ff):
                 key = f"{ddir.name}/{prob.name}"
-                row: dict[str, object] = {"domain": ddir.name, "problem": prob.stem}
-                if not args.skip_ours:
-                    row["ours"] = _ours_in_process(domain, prob, args.limit)
-                    row["proc"] = _ours_process(domain, prob, args.limit)
-                if not args.skip_pyperplan and key not in pyper:
-                    pyper[key] = {s: _pyperplan(domain, prob, s, args.limit, tmp)
-                                  for s in ("ehs", "gbf")}
-                row.update(pyper.get(key, {}))
+                runs = known.setdefault(key, {})
+                if not args.skip_ours and "ours" not in runs:
+                    runs["ours"] = _ours_in_process(domain, prob, args.limit)
+                    runs["proc"] = _ours_process(domain, prob, args.limit)
+                if not args.skip_pyperplan:
+                    for search in ("ehs", "gbf"):
+                        if search not in runs:
+                            runs[search] = _pyperplan(domain, prob, search, args.limit, tmp)
+                row: dict[str, object] = {"domain": ddir.name, "problem": prob.stem, **runs}
                 row["ff"] = ff.get((ddir.name, prob.name))
                 rows.append(row)
                 _print_row(row)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     if args.save is not None:
-        args.save.write_text(json.dumps(pyper, indent=1))
-    if not args.skip_ours:
+        args.save.write_text(json.dumps(known, indent=1))
+    if all("ours" in r for r in rows):
         _summary(rows, args.limit)
     return 0
 

@@ -103,6 +103,8 @@ MIN_APPROACH_DISTANCE = 0.05
 _MAX_OFFSET_JOINT_CHANGE = 0.8
 
 
+#: Outcome of a computed candidate without a straight approach or retreat (tried last).
+NO_STRAIGHT_APPROACH = "no straight approach or retreat"
 #: A tool pose moved by a distance (m): how the tool leaves a grasp or place configuration.
 Offset = Callable[[Pose, float], Pose]
 #: IK step (m) when following an offset: one solve per step, each seeded by the last.
@@ -403,20 +405,23 @@ class _Client:
 
     def reach(self, cset: ControlSet, q_far: np.ndarray, q_near: np.ndarray,
               offsets: tuple[Offset, ...], purpose: str, report: ActionReport,
-              *, outward: bool) -> tuple[np.ndarray | None, str]:
+              *, outward: bool, strict: bool = False) -> tuple[np.ndarray | None, str]:
         """Path between a region configuration (``q_far``) and a grasp or place one
         (``q_near``), or None and why. It passes through a configuration where the tool is
         at an offset of its pose at ``q_near`` (the first of ``offsets`` that ends clear of the
         scene, else the first that exists), so the stretch next to ``q_near`` is a short
         straight move of the tool and the rest can keep clear of the scene; without such a
-        configuration (no IK solution, no path) it is one plain motion."""
-        q_mid = None
+        configuration (no IK solution, no path) it is one plain motion. ``strict`` asks for
+        an offset configuration clear of the scene and two paths through it, or nothing."""
+        q_mid, clear = None, False
         for offset in offsets:
             q = self.offset_config(cset, q_near, offset)
             if q is not None and self.clear and self.clear[-1].is_valid(q):
-                q_mid = q
+                q_mid, clear = q, True
                 break
             q_mid = q if q_mid is None else q_mid
+        if strict and self.clear and not clear:
+            return None, NO_STRAIGHT_APPROACH
         if q_mid is not None:
             legs = ([(q_near, q_mid, f"{purpose}-first"), (q_mid, q_far, purpose)] if outward
                     else [(q_far, q_mid, purpose), (q_mid, q_near, f"{purpose}-final")])
@@ -431,9 +436,11 @@ class _Client:
                 paths.append(result.path)
             else:
                 return np.vstack([paths[0], paths[1][1:]]), ""
+        if strict:
+            return None, NO_STRAIGHT_APPROACH
         a, b = (q_near, q_far) if outward else (q_far, q_near)
         result = self.motion(cset, a, b, purpose, report)
-        return result.path, "" if result.ok else result.status.value
+        return result.path, "" if result.ok else f"no {purpose} path: {result.status.value}"
 
     def offset_config(self, cset: ControlSet, q: np.ndarray, offset: Offset
                       ) -> np.ndarray | None:
@@ -546,7 +553,7 @@ class _Client:
                    self.ik(cset, pose * tool_in_object, q_region))
 
     def first_feasible(self, candidates: Iterator[tuple[str, str, np.ndarray | None]],
-                       report: ActionReport) -> Iterator[tuple[str, np.ndarray]]:
+                       report: ActionReport) -> Iterator[tuple[CandidateReport, np.ndarray]]:
         """Collision-free candidates, timing the selection work (IK, checks)."""
         while True:
             t0 = time.perf_counter()
@@ -565,9 +572,31 @@ class _Client:
             self.add_grasp_time(report, t0)
             if entry.outcome:
                 continue
-            entry.outcome = "chosen"
             assert q is not None
-            yield name, q
+            yield entry, q
+
+    def choose(self, candidates: Iterator[tuple[str, str, np.ndarray | None]],
+               report: ActionReport, attempt: Callable[[CandidateReport, np.ndarray, bool], bool]
+               ) -> bool:
+        """Try the collision-free candidates in order with ``attempt(entry, q, strict)``.
+
+        A candidate computed by the client (IK) must first also have a straight approach
+        (``strict``): those without one are tried again, without it, only when no other
+        candidate works. A candidate given in the configuration is tried once, as given.
+        """
+        deferred: list[tuple[CandidateReport, np.ndarray]] = []
+        for entry, q in self.first_feasible(candidates, report):
+            strict = entry.source != "config"
+            if attempt(entry, q, strict):
+                entry.outcome = "chosen"
+                return True
+            if entry.outcome == NO_STRAIGHT_APPROACH:
+                deferred.append((entry, q))
+        for entry, q in deferred:
+            if attempt(entry, q, False):
+                entry.outcome = "chosen (no straight approach)"
+                return True
+        return False
 
     def add_grasp_time(self, report: ActionReport, t0: float) -> None:
         dt = time.perf_counter() - t0
@@ -588,27 +617,30 @@ class _Client:
         link = resolve_link(spec.link, self.world)
         q_region = self.config_of(cset, spec.region_controls, q)
         q_region = self.connect(cset, q, q_region, pieces, report, None)
-        for name, q_grasp in self.first_feasible(
-            self.pick_candidates(spec, cset, obj, q_region), report
-        ):
-            approach, why = self.reach(cset, q_region, q_grasp, (back_off,), "approach", report,
-                                       outward=False)
+        chosen: list[_Held] = []
+
+        def attempt(entry: CandidateReport, q_grasp: np.ndarray, strict: bool) -> bool:
+            approach, why = self.reach(cset, q_region, q_grasp, (back_off,), "approach",
+                                       report, outward=False, strict=strict)
             if approach is None:
-                report.candidates[-1].outcome = f"no path: {why}"
-                continue
+                entry.outcome = why
+                return False
             relative = self.attach(obj, link, q_grasp)
-            grasped = _Held(obj, link, name, relative, float(q_grasp[2]))
+            grasped = _Held(obj, link, entry.name, relative, float(q_grasp[2]))
             retreat, why = self.reach(cset, q_region, q_grasp, (lift, back_off), "retreat",
-                                      report,
-                                      outward=True)
+                                      report, outward=True, strict=strict)
             if retreat is None:
                 self.detach(obj, q_grasp)
-                report.candidates[-1].outcome = f"no retreat path: {why}"
-                continue
+                entry.outcome = why
+                return False
             self.add(pieces, approach, None, report.action)
             self.add(pieces, retreat, grasped, report.action)
-            report.chosen = name
-            return q_region, grasped
+            chosen.append(grasped)
+            return True
+
+        if self.choose(self.pick_candidates(spec, cset, obj, q_region), report, attempt):
+            report.chosen = chosen[0].grasp
+            return q_region, chosen[0]
         raise GroundingFailure(_no_candidate(report, "grasp"))
 
     def place(self, match: ActionMatch, q: np.ndarray, held: _Held | None,
@@ -622,26 +654,25 @@ class _Client:
         cset = self.control_set(spec.control_file)
         q_region = self.config_of(cset, spec.region_controls, q)
         q_region = self.connect(cset, q, q_region, pieces, report, held)
-        for name, q_place in self.first_feasible(
-            self.place_candidates(spec, cset, held, q_region), report
-        ):
+        def attempt(entry: CandidateReport, q_place: np.ndarray, strict: bool) -> bool:
             approach, why = self.reach(cset, q_region, q_place, (lift, back_off), "approach",
-                                       report,
-                                       outward=False)
+                                       report, outward=False, strict=strict)
             if approach is None:
-                report.candidates[-1].outcome = f"no path: {why}"
-                continue
+                entry.outcome = why
+                return False
             self.detach(obj, q_place)
             retreat, why = self.reach(cset, q_region, q_place, (back_off, lift), "retreat",
-                                      report,
-                                      outward=True)
+                                      report, outward=True, strict=strict)
             if retreat is None:
                 self.attach(obj, held.link, q_place)
-                report.candidates[-1].outcome = f"no retreat path: {why}"
-                continue
+                entry.outcome = why
+                return False
             self.add(pieces, approach, held, report.action)
             self.add(pieces, retreat, None, report.action)
-            report.chosen = name
+            report.chosen = entry.name
+            return True
+
+        if self.choose(self.place_candidates(spec, cset, held, q_region), report, attempt):
             report.object_pose = self.world.object_pose(obj).to_xyz_xyzw()
             return q_region, None
         raise GroundingFailure(_no_candidate(report, "place configuration"))

@@ -84,8 +84,8 @@ GOALS: dict[str, dict[str, Goal]] = {
     "twocans": {"cokecan_2": _relocated_goal(1.17, -0.40),
                 "cokecan_1": _relocated_goal(1.30, -0.40)},  # (-0.95, 0.40)
     "redcan_blocked": {"cokecan_2": _relocated_goal(1.17, -0.40)},
-    "redcan_region": {"cokecan_2": Goal((-0.95, 0.35, WORKTOP_Z), None,
-                                        box=(-1.05, -0.85, 0.25, 0.45))},
+    "redcan_region": {"cokecan_2": Goal((-0.95, 0.325, WORKTOP_Z), None,
+                                        box=(-1.00, -0.90, 0.25, 0.40))},
     "redcan_pose": {"cokecan_2": Goal((-0.95, 0.40, WORKTOP_Z), None)},
     "glass": {"glass_2": Goal((-0.95, 0.40, WORKTOP_Z), None)},
 }

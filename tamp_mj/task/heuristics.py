@@ -29,7 +29,7 @@ Evaluation = tuple[int, list[int], list[int]]
 _Explored = tuple[Sequence[int], Sequence[int], int, list[int]]
 
 #: precondition entries above which the NumPy explorer is used
-NUMPY_THRESHOLD = 6000
+NUMPY_THRESHOLD = 12000
 
 
 def make_hff(task: Task, use_numpy: bool | None = None,

@@ -72,7 +72,7 @@ def reachable_actions(domain: Domain, problem: Problem) -> list[GroundAction]:
 def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
          forbidden: Collection[GroundAction | tuple[str, ...]] = frozenset(),
          ehc: bool = True, weight: float = 5.0,
-         plateau_limit: int | None = 5000) -> PlanResult:
+         plateau_limit: int | None = 10000) -> PlanResult:
     """Solve ``problem``. ``forbidden`` holds GroundAction keys (or actions) to leave out.
 
     ``ehc=False`` skips enforced hill-climbing and runs the complete weighted A*

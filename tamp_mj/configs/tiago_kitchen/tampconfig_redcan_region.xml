@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- Instance "redcan_region" (paper dialect): the paper's task, but the Place gives no place
-     configuration, only a Poseregion on counter B's free worktop (x -1.05 .. -0.85,
-     y 0.25 .. 0.45, z 0.902, upright; kitchen_facts §2: 10 cm north of the hob, clear of the
+     configuration, only a Poseregion on counter B's free worktop (x -1.00 .. -0.90,
+     y 0.25 .. 0.40, z 0.902, upright; kitchen_facts §2: 10 cm north of the hob, clear of the
      jar).
      The client samples object poses in it (seeded: x, y uniform, upright with a yaw), keeps
      the first one with a collision-free IK solution for the grasp used at the pick and a
@@ -42,7 +42,7 @@
       <Rob>tiago</Rob>
       <Cont>../../assets/tiago_kitchen/controls/tiago_torso_arm_gripper.cntr</Cont>
       <Regioncontrols>0.300 0.020 0.590 0.690 0.750 0.150 0.960 0.500 1.000</Regioncontrols>
-      <Poseregion>-1.05 -0.85 0.25 0.45 0.902 0 0 0.7071068 0.7071068</Poseregion>
+      <Poseregion>-1.00 -0.90 0.25 0.40 0.902 0 0 0.7071068 0.7071068</Poseregion>
     </Place>
     <!-- taking the can back: picked where it is, by IK, and put back by its initial pose -->
     <Pick robot="Tiago" object="redcan" region="counterB">
