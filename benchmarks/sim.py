@@ -1,8 +1,9 @@
 """Benchmark of the execution check: replay speed and off-screen rendering speed.
 
 Targets (issue 7): replay >= 10x real time without rendering; >= 15 fps at 640x480.
-Replays the pick-and-place plan of tests/test_sim.py (kitchen, cokecan_2), then renders the
-kitchen with the fast defaults, then films the whole replay to mp4.
+Replays the paper's task as the TAMP client plans it (shipped tampconfig_redcan.xml, seed 0:
+pick the red can at counter A, move, place it at counter B), then renders the kitchen with
+the fast defaults, then films the whole replay to mp4.
 
     .venv/bin/python benchmarks/sim.py [--json FILE]
 """
@@ -10,22 +11,29 @@ kitchen with the fast defaults, then films the whole replay to mp4.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))  # the hand-made plan lives with its tests
+from tamp_mj.paths import KITCHEN_CONFIGS
+from tamp_mj.sim import simulate
+from tamp_mj.taskfile import TaskPlan
 
-from test_sim import pick_place_plan  # noqa: E402
 
-from tamp_mj.sim import simulate  # noqa: E402
+@functools.cache
+def paper_plan() -> TaskPlan:
+    """The client's plan for the paper's task (planning is not part of what is timed)."""
+    from tamp_mj.tamp import solve
+
+    result = solve(KITCHEN_CONFIGS / "tampconfig_redcan.xml", seed=0)
+    assert result.task_plan is not None, result.reason
+    return result.task_plan
 
 
 def replay_speed() -> dict[str, float]:
-    report = simulate(pick_place_plan())
+    report = simulate(paper_plan())
     assert report.success, report.reasons
     return {"sim_time_s": report.sim_time, "wall_time_s": report.wall_time,
             "real_time_factor": report.real_time_factor}
@@ -51,7 +59,7 @@ def render_speed(width: int = 640, height: int = 480, frames: int = 120) -> dict
                 renderer.render(data)
             result[f"render_fps_{camera}"] = frames / (time.perf_counter() - start)
     with tempfile.TemporaryDirectory() as tmp:
-        report = simulate(pick_place_plan(), video=Path(tmp) / "run.mp4",
+        report = simulate(paper_plan(), video=Path(tmp) / "run.mp4",
                           width=width, height=height, fps=30)
     result["video_fps_with_physics_and_encoding"] = report.sim_time * 30 / report.wall_time
     result["backend"] = gl_backend()  # type: ignore[assignment]

@@ -24,6 +24,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from tamp_mj.task import parse_domain, parse_problem, plan, validate_plan
 
@@ -99,15 +100,17 @@ def main() -> int:
     ff_csv = args.dir / "ff23_times.csv"
     if ff_csv.exists():
         with ff_csv.open() as fh:
-            for row in csv.DictReader(fh):
-                ff[(row["domain"], row["problem"])] = (float(row["ff23_s"]),
-                                                       int(row["ff23_plan_len"]))
-    known: dict[str, dict[str, dict[str, object]]] = {}
+            for rec in csv.DictReader(fh):
+                ff[(rec["domain"], rec["problem"])] = (float(rec["ff23_s"]),
+                                                       int(rec["ff23_plan_len"]))
+    known: dict[str, dict[str, dict[str, Any]]] = {}
     for path in args.load:
         for key, runs in json.loads(path.read_text()).items():
             known.setdefault(key, {}).update(runs)
-    rows = []
+    rows: list[dict[str, Any]] = []
     tmp = Path(tempfile.mkdtemp(prefix="tamp_bench_"))
+    print(f"{'domain':10} {'problem':12} {'ours':>7} {'ours-p':>7} {'pp-ehs':>7} "
+          f"{'pp-gbf':>7} {'ff23':>6} | {'len':>4} {'ehs':>4} {'gbf':>4} {'ff':>4} valid search")
     try:
         for ddir in sorted(p for p in args.dir.iterdir() if (p / "domain.pddl").exists()):
             if args.domains and ddir.name not in args.domains:
@@ -123,7 +126,7 @@ def main() -> int:
                     for search in ("ehs", "gbf"):
                         if search not in runs:
                             runs[search] = _pyperplan(domain, prob, search, args.limit, tmp)
-                row: dict[str, object] = {"domain": ddir.name, "problem": prob.stem, **runs}
+                row: dict[str, Any] = {"domain": ddir.name, "problem": prob.stem, **runs}
                 row["ff"] = ff.get((ddir.name, prob.name))
                 rows.append(row)
                 _print_row(row)
@@ -136,7 +139,7 @@ def main() -> int:
     return 0
 
 
-def _cell(r: dict[str, object] | None, key: str = "time") -> str:
+def _cell(r: Any, key: str = "time") -> str:
     if not r:
         return "-"
     if not r.get("solved"):
@@ -145,42 +148,37 @@ def _cell(r: dict[str, object] | None, key: str = "time") -> str:
     return f"{v:.2f}" if isinstance(v, float) else str(v)
 
 
-def _print_row(row: dict[str, object]) -> None:
-    if not hasattr(_print_row, "done"):
-        print(f"{'domain':10} {'problem':12} {'ours':>7} {'ours-p':>7} {'pp-ehs':>7} "
-              f"{'pp-gbf':>7} {'ff23':>6} | {'len':>4} {'ehs':>4} {'gbf':>4} {'ff':>4} valid "
-              "search")
-        _print_row.done = True  # type: ignore[attr-defined]
+def _print_row(row: dict[str, Any]) -> None:
     ours, proc = row.get("ours"), row.get("proc")
     ehs, gbf, ff = row.get("ehs"), row.get("gbf"), row.get("ff")
     print(f"{row['domain']:10} {row['problem']:12} {_cell(ours):>7} {_cell(proc):>7} "
-          f"{_cell(ehs):>7} {_cell(gbf):>7} {ff[0] if ff else '-':>6} | "  # type: ignore[index]
+          f"{_cell(ehs):>7} {_cell(gbf):>7} {ff[0] if ff else '-':>6} | "
           f"{_cell(ours, 'length'):>4} {_cell(ehs, 'length'):>4} {_cell(gbf, 'length'):>4} "
-          f"{ff[1] if ff else '-':>4} {ours.get('valid') if ours else '-'!s:5} "  # type: ignore
-          f"{ours.get('search') if ours else ''}", flush=True)  # type: ignore[union-attr]
+          f"{ff[1] if ff else '-':>4} {ours.get('valid') if ours else '-'!s:5} "
+          f"{ours.get('search') if ours else ''}", flush=True)
 
 
-def _summary(rows: list[dict[str, object]], limit: float) -> None:
-    def ok(r: object) -> bool:
+def _summary(rows: list[dict[str, Any]], limit: float) -> None:
+    def ok(r: Any) -> bool:
         return isinstance(r, dict) and bool(r.get("solved"))
 
     ours_ok = [r for r in rows if ok(r["ours"]) and ok(r["proc"])]
     print(f"\nours: {len(ours_ok)}/{len(rows)} solved within {limit:g} s, "
-          f"{sum(1 for r in ours_ok if r['ours']['valid'])} valid plans")  # type: ignore[index]
+          f"{sum(1 for r in ours_ok if r['ours']['valid'])} valid plans")
     with_ff = [r for r in ours_ok if r["ff"]]
-    long = [r for r in with_ff if r["ours"]["length"] > 1.25 * r["ff"][1]]  # type: ignore
+    long = [r for r in with_ff if r["ours"]["length"] > 1.25 * r["ff"][1]]
     print(f"plan length within 25% of FF 2.3: {len(with_ff) - len(long)}/{len(with_ff)}"
           + ("  (over: " + ", ".join(f"{r['domain']}/{r['problem']} {r['ours']['length']} vs "
                                      f"{r['ff'][1]}" for r in long) + ")" if long else ""))
-    slow_ff = [r for r in rows if r["ff"] and r["ff"][0] >= 0.5]  # type: ignore[index]
-    ratios = [(r["proc"]["time"] if ok(r["proc"]) else limit) / r["ff"][0]  # type: ignore
+    slow_ff = [r for r in rows if r["ff"] and r["ff"][0] >= 0.5]
+    ratios = [(r["proc"]["time"] if ok(r["proc"]) else limit) / r["ff"][0]
               for r in slow_ff]
     print(f"whole-process time / FF 2.3 on the {len(slow_ff)} problems where FF needs >= 0.5 s:"
           f" geometric mean {_gmean(ratios):.2f}x (target <= 5x; unsolved count as the limit)")
     if not any("ehs" in r for r in rows):
         return
-    common = [r for r in ours_ok if ok(r.get("ehs")) and r["ehs"]["time"] >= 1.0]  # type: ignore
-    speedups = [r["ehs"]["time"] / r["proc"]["time"] for r in common]  # type: ignore[index]
+    common = [r for r in ours_ok if ok(r.get("ehs")) and r["ehs"]["time"] >= 1.0]
+    speedups = [r["ehs"]["time"] / r["proc"]["time"] for r in common]
     print(f"pyperplan ehs / ours whole-process on the {len(common)} commonly solved problems "
           f"where pyperplan needs >= 1 s: geometric mean {_gmean(speedups):.1f}x (target >= 10x)")
     worse = []

@@ -8,8 +8,9 @@ to any TAMP configuration works too. Writes ``plan.txt``, ``taskfile.xml``, ``re
 (the client's report plus the execution check), ``video.mp4`` and ``keyframes.png`` into
 ``OUT/<name>/`` (default ``out/``), which is never overwritten without ``--force``. Prints the
 plan, the time per stage and the execution check; ``--all`` runs every instance and prints
-a table. Exit 0 when every run ends as its instance expects (solved and executed, or
-infeasible with the documented reason), 1 when one does not, 2 for bad input.
+a table. Exit status: one instance, 0 when it is solved and its execution check passes,
+else 1; ``--all``, 0 when every instance ends as the registry expects (solved and executed,
+or infeasible with the documented reason), else 1; 2 for bad input.
 """
 
 from __future__ import annotations
@@ -159,7 +160,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.all:
         print_table(rows)
-    return 0 if all(r.as_expected for r in rows) else 1
+        return 0 if all(r.as_expected for r in rows) else 1
+    return 0 if rows[0].sim == "ok" else 1
 
 
 if __name__ == "__main__":

@@ -49,6 +49,8 @@ INSTANCES: tuple[Instance, ...] = (
              "no grasp configurations: pick by the object's Pose (IK grasps), place by Pose"),
     Instance("glass", _config("glass"),
              "a wine glass held by its stem (Grasptransf + IK) instead of a can"),
+    Instance("greycan_detour", _config("greycan_detour"),
+             "grey can out of reach from the start: backtracking goes round to another side"),
     Instance("redcan_fridge", _config("redcan_fridge"),
              "place pose on top of the fridge, out of reach: geometrically infeasible",
              failure="(place Tiago redcan counterB) failed: no feasible place configuration"),

@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from contextlib import ExitStack
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -180,6 +180,7 @@ class Trajectory:
     v_peak: np.ndarray  # (N-1,)
     v_out: np.ndarray  # (N-1,)
     t_start: np.ndarray  # (N,) time at the waypoints; t_start[-1] is the duration
+    row_times: np.ndarray  # time at each row of the input path (repeated rows included)
 
     @property
     def duration(self) -> float:
@@ -213,10 +214,12 @@ def time_parameterize(
     """Time a waypoint path (rest to rest) under per-joint velocity and acceleration limits."""
     path = np.asarray(path, dtype=float)
     keep = np.concatenate([[True], np.any(np.abs(np.diff(path, axis=0)) > 1e-12, axis=1)])
+    waypoint_of_row = np.cumsum(keep) - 1
     path = path[keep]  # repeated waypoints carry no motion
     if len(path) == 1:
         empty = np.zeros(0)
-        return Trajectory(path, np.zeros(1), empty, empty, empty, empty, np.zeros(1))
+        return Trajectory(path, np.zeros(1), empty, empty, empty, empty, np.zeros(1),
+                          np.zeros(len(keep)))
     delta = np.diff(path, axis=0)
     lengths = np.max(np.abs(delta) / max_velocity, axis=1)
     rate = delta / lengths[:, None]  # dq/ds per leg, |rate_j| <= vmax_j
@@ -239,7 +242,8 @@ def time_parameterize(
     durations = t1 + t3 + np.maximum(cruise, 0.0) / v_peak
     t_start = np.concatenate([[0.0], np.cumsum(durations)])
     knots = np.concatenate([[0.0], np.cumsum(lengths)])
-    return Trajectory(path, knots, accel, v_in, v_peak, v_out, t_start)
+    return Trajectory(path, knots, accel, v_in, v_peak, v_out, t_start,
+                      t_start[waypoint_of_row])
 
 
 # ---------------------------------------------------------------- replay
@@ -285,6 +289,7 @@ class _Replay:
         self.mj = mujoco
         self.settings = settings
         self.on_step: Callable[[mujoco.MjData], None] | None = None
+        self.on_action_end: Callable[[str], None] | None = None
         self.model = model = _load_model(plan.scene, settings)
         self.data = mujoco.MjData(model)
         jids = [_name_id(model, "joint", j) for j in ROBOT_JOINTS]
@@ -401,9 +406,13 @@ class _Replay:
         for _ in range(round(duration / self.model.opt.timestep)):
             self.step()
 
-    def follow(self, traj: Trajectory, keep: np.ndarray | None) -> float:
-        """Track ``traj``; ``keep`` overrides the finger targets. Max tracking error."""
+    def follow(self, traj: Trajectory, keep: np.ndarray | None,
+               marks: Sequence[tuple[float, str]] = ()) -> float:
+        """Track ``traj``; ``keep`` overrides the finger targets. Max tracking error.
+        ``marks``: (time in ``traj``, action) of actions that end on the way, reported to
+        ``on_action_end`` at the first step at or after that time."""
         dt = self.model.opt.timestep
+        pending = list(marks) if self.on_action_end is not None else []
         refs = traj.sample(np.arange(1, math.ceil(traj.duration / dt) + 1) * dt)
         # velocity feedforward: a position actuator with damping lags v * (kv + b) / kp
         commands = refs + np.diff(refs, axis=0, prepend=refs[:1]) / dt * self.lead
@@ -412,14 +421,22 @@ class _Replay:
             commands[:, list(_FINGERS)] = keep
         worst = 0.0
         qadr, tracked = self.qadr, self.tracked
-        for ref, command in zip(refs, commands, strict=True):
+        for k, (ref, command) in enumerate(zip(refs, commands, strict=True)):
             self.data.ctrl[self.act] = command
             self.step()
             err = np.abs(self.data.qpos[qadr] - ref)
             worst = max(worst, float(err[tracked].max()))
+            while pending and pending[0][0] <= (k + 1) * dt + 1e-9:
+                self.end_action(pending.pop(0)[1])
+        for _, action in pending:  # at the very end (or a motionless trajectory)
+            self.end_action(action)
         if len(refs):
             self.ctrl[:] = refs[-1]
         return worst
+
+    def end_action(self, action: str) -> None:
+        if self.on_action_end is not None:
+            self.on_action_end(action)
 
     def hold(self) -> tuple[float, bool]:
         """Keep the last target until tracking converges; (max error, converged)."""
@@ -536,9 +553,10 @@ def _movable_objects(model: mujoco.MjModel) -> dict[str, int]:
     return objects
 
 
-def _transfer(rp: _Replay, seg: Segment, path: np.ndarray,
-              link: int) -> tuple[float, bool, bool]:
-    """Grasp, carry, release; (max tracking error, converged at the end, fingers touched)."""
+def _transfer(rp: _Replay, seg: Segment, path: np.ndarray, link: int,
+              marks: Sequence[tuple[int, str]]) -> tuple[float, bool, bool]:
+    """Grasp, carry (``marks``: actions ending at rows of the segment on the way), release;
+    (max tracking error, converged at the end, fingers touched)."""
     s = rp.settings
     name = str(seg.object)
     obj = rp.objects[name]
@@ -554,7 +572,8 @@ def _transfer(rp: _Replay, seg: Segment, path: np.ndarray,
             rp.body_pose(link).inverse() * rp.body_pose(obj)
         rp.carried, rp.slip_ref = obj, (link, rel)
     keep = rp.ctrl[list(_FINGERS)].copy()
-    worst = max(worst, rp.follow(time_parameterize(path[1:], rp.vmax, rp.amax), keep=keep))
+    carry = time_parameterize(path[1:], rp.vmax, rp.amax)  # path[1:] is the segment
+    worst = max(worst, rp.follow(carry, keep, [(carry.row_times[r], a) for r, a in marks]))
     hold_err, converged = rp.hold()
     _judge_support(rp, pick_pos, rp.data.xpos[obj].copy())
     rp.data.eq_active[eq] = 0
@@ -574,14 +593,22 @@ def _judge_support(rp: _Replay, pick_pos: np.ndarray, place_pos: np.ndarray) -> 
     rp.support = []
 
 
-def _replay(rp: _Replay, plan: TaskPlan,
-            on_segment_end: Callable[[int], None] | None) -> list[SegmentResult]:
+def _action_ends(plan: TaskPlan) -> list[tuple[tuple[int, str], ...]]:
+    """Per segment, (row, action) of the actions that end in it: the segments' marks, or
+    for a plan without marks (an older task file) one per segment, at its end."""
+    if any(seg.marks for seg in plan.segments):
+        return [seg.marks for seg in plan.segments]
+    return [((len(seg.path) - 1, seg.action or seg.kind),) for seg in plan.segments]
+
+
+def _replay(rp: _Replay, plan: TaskPlan) -> list[SegmentResult]:
+    """Run every segment; ``rp.on_action_end`` hears of each action as it ends."""
     results: list[SegmentResult] = []
     transfer_objects = [rp.objects.get(seg.object or "", -1) if seg.kind == "transfer" else -1
                         for seg in plan.segments]
     default_link = next((p.link for p in plan.segments if p.link), "arm_7_link")
     rp.run_for(rp.settings.initial_settle)
-    for index, seg in enumerate(plan.segments):
+    for index, (seg, ends) in enumerate(zip(plan.segments, _action_ends(plan), strict=True)):
         rp.segment = index
         start = float(rp.data.time)
         # the gripper may touch the object of this transfer and of its neighbours
@@ -591,19 +618,22 @@ def _replay(rp: _Replay, plan: TaskPlan,
         rp.grasp_bodies = _subtree(rp.model, link)
         path = _align_yaw(seg.path, float(rp.data.qpos[rp.qadr[2]]))
         path = np.vstack([rp.ctrl[None, :], path])  # from the current target: nothing jumps
+        last = len(seg.path) - 1
+        on_the_way = [(r, a) for r, a in ends if r < last]  # the rest: once it has settled
         slip: float | None = None
         grasped: bool | None = None
         if seg.kind == "transfer":
-            worst, converged, grasped = _transfer(rp, seg, path, link)
+            worst, converged, grasped = _transfer(rp, seg, path, link, on_the_way)
             slip = rp.max_slip
         else:
-            worst = rp.follow(time_parameterize(path, rp.vmax, rp.amax), keep=None)
+            traj = time_parameterize(path, rp.vmax, rp.amax)  # path[r + 1] is row r
+            worst = rp.follow(traj, None, [(traj.row_times[r + 1], a) for r, a in on_the_way])
             hold_err, converged = rp.hold()
             worst = max(worst, hold_err)
         results.append(SegmentResult(index, seg.kind, seg.action, seg.object, start,
                                      float(rp.data.time), worst, converged, slip, grasped))
-        if on_segment_end is not None:
-            on_segment_end(index)
+        for _, action in ends[len(on_the_way):]:
+            rp.end_action(action)
     return results
 
 
@@ -656,7 +686,8 @@ def _estimated_duration(rp: _Replay, plan: TaskPlan) -> float:
 
 
 class _Film:
-    """Films a replay: a video frame every 1/fps of simulated time, a keyframe per segment."""
+    """Films a replay: a video frame every 1/fps of simulated time, a keyframe at the end of
+    every action (of every segment for a task file without action marks)."""
 
     def __init__(self, stack: ExitStack, model: mujoco.MjModel, video: str | Path | None,
                  keyframes: bool, camera: str, width: int, height: int, fps: int) -> None:
@@ -671,6 +702,7 @@ class _Film:
         self.bar = stack.enter_context(tqdm(desc="rendering", unit="frame", leave=False,
                                             disable=self.writer is None))
         self.keyframes: list[np.ndarray] | None = [] if keyframes else None
+        self.labels: list[str] = []
 
     def on_step(self, data: mujoco.MjData) -> None:
         # frame k shows the first state at or after k / fps
@@ -678,9 +710,10 @@ class _Film:
             self.writer.append(self.renderer.render(data))
             self.bar.update()
 
-    def keyframe(self, data: mujoco.MjData) -> None:
+    def keyframe(self, data: mujoco.MjData, label: str) -> None:
         if self.keyframes is not None:
             self.keyframes.append(self.renderer.render(data))
+            self.labels.append(label)
 
 
 def simulate(
@@ -689,7 +722,9 @@ def simulate(
     keyframes: str | Path | None = None, camera: str = "overview",
     width: int = 640, height: int = 480, fps: int = 30,
 ) -> ExecutionReport:
-    """Replay ``plan`` under dynamics; optionally film it (mp4/gif) and save keyframes (PNG).
+    """Replay ``plan`` under dynamics; optionally film it (mp4/gif) and save keyframes (PNG:
+    one labelled panel per action, where the segments' marks say it ends; one per segment
+    when the plan has no marks).
 
     ``expected`` overrides the kinematically predicted final pose of the objects it names.
     """
@@ -712,15 +747,16 @@ def simulate(
             film = _Film(stack, rp.model, video, keyframes is not None, camera, width, height,
                          fps)
             rp.on_step = film.on_step
+            if keyframes is not None:
+                rp.on_action_end = lambda action: film.keyframe(rp.data, action)
             film.bar.total = math.ceil(_estimated_duration(rp, plan) * fps) + 1
         rp.reset(plan)
-        actions = _replay(rp, plan, None if film is None else lambda _: film.keyframe(rp.data))
+        actions = _replay(rp, plan)
         objects, reasons = _judge(rp, plan, expected, actions)
         if keyframes is not None and film is not None and film.keyframes is not None:
             from tamp_mj.render import write_keyframe_strip
 
-            labels = [seg.action or seg.kind for seg in plan.segments]
-            write_keyframe_strip(film.keyframes, labels, keyframes)
+            write_keyframe_strip(film.keyframes, film.labels, keyframes)
     contacts = sorted(rp.events.values(), key=lambda c: (c.time, c.body1, c.body2))
     for c in contacts:
         what = "carried " + c.body1 if c.carried else c.body1

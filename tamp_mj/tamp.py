@@ -25,9 +25,12 @@ Motions next to a grasp or place configuration are split in two: the stretch nea
 is a short straight move of the tool (backing off along the approach axis, or lifting what is
 held), found by IK followed in small steps; the rest of the motion, and every connecting and
 base motion, is planned with the largest of ``CLEARANCES`` that its ends allow, the carried
-object included, so that the path survives tracking errors when executed under dynamics.
-Only what must touch (the last centimetres of a grasp or a place) is planned at contact
-distance.
+object included (``World.keeping(c, c)``: the carried object gets no resting exemption
+there), so that the path survives tracking errors when executed under dynamics. Only what
+must touch (the last centimetres of a grasp or a place) is planned at contact distance.
+
+Every action that moves the robot marks the row where it ends in its segment
+(``Segment.marks``): the keyframe strip has one panel per action.
 
 The robot state carries over between actions: every action starts where the previous one
 ended, and a connecting motion (with the action's control set) is inserted when that is
@@ -48,9 +51,9 @@ samples draw from a generator seeded with ``(seed, k)``. A seed gives the same r
 
 from __future__ import annotations
 
-import functools
 import time
 from collections.abc import Callable, Iterator
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -92,7 +95,7 @@ _SAME_CONFIG = 1e-6
 #: Clearances (m) from the scene a motion keeps when its ends allow (see :func:`solve`):
 #: planned paths are followed with some tracking error under dynamics.
 CLEARANCES = (0.02, 0.01)
-#: Share of the time limit a motion query gets in a clearance world before the fallback.
+#: Share of the time limit a motion query gets with clearance before the fallback.
 CLEARANCE_TIME_SHARE = 0.2
 #: Tool travel (m) of the straight stretch next to a grasp or place configuration: at most
 #: the first, at least the second.
@@ -260,7 +263,7 @@ class TampResult:
             "times": self.times.to_dict(),
             "segments": [
                 {"kind": s.kind, "rows": len(s.path), "object": s.object, "link": s.link,
-                 "action": s.action}
+                 "action": s.action, "marks": [list(m) for m in s.marks]}
                 for s in self.segments
             ],
             "actions": [a.to_dict() for a in self.actions],
@@ -275,11 +278,14 @@ class GroundingFailure(TampError):
 
 @dataclass(slots=True)
 class _Piece:
+    """One planned path of one action; ``ends`` on the action's last one."""
+
     kind: str
     path: np.ndarray
     object: str | None
     link: str | None
     action: str
+    ends: bool = False
 
 
 @dataclass(slots=True)
@@ -294,12 +300,11 @@ class _Held:
 class _Client:
     """Grounds task plans in one world; owns the world's state while solving."""
 
-    def __init__(self, config: TampConfig, world: World, clear: list[_CarriedClearance], *,
+    def __init__(self, config: TampConfig, world: World, clearances: tuple[float, ...], *,
                  seed: int, planner: str, time_limit: float, times: StageTimes) -> None:
         self.config = config
         self.world = world
-        self.clear = clear  # clearance worlds, largest clearance first
-        self.worlds = (world, *(c.world for c in clear))
+        self.clearances = sorted((c for c in clearances if c > 0), reverse=True)
         self.seed = seed
         self.planner = planner
         self.time_limit = time_limit
@@ -322,15 +327,10 @@ class _Client:
 
     def reset(self) -> np.ndarray:
         """Initial state of the configuration: objects placed, nothing held; returns q0."""
-        for clear in self.clear:
-            clear.carry(None)
-        for world in self.worlds:
-            for held in list(world.attached):
-                world.detach(held)
-            for name, pose in self.scene_poses.items():
-                world.set_object_pose(name, pose)
-            for obj in self.config.objects:
-                world.set_object_pose(obj.body, obj.pose)
+        for held in list(self.world.attached):
+            self.world.detach(held)
+        for name, pose in self.initial_objects().items():
+            self.world.set_object_pose(name, pose)
         q = self.q_home.copy()
         for robot in self.config.robots:
             # as in Kautham, the joints the control file does not move sit at its offsets
@@ -338,28 +338,17 @@ class _Client:
                 q = self.control_set(robot.control_file).to_config(
                     np.asarray(robot.controls.values)
                 )
-        self.set_config(q)
+        self.world.set_config(q)
         return q
 
-    def set_config(self, q: np.ndarray) -> None:
-        for world in self.worlds:
-            world.set_config(q)
-
     def attach(self, obj: str, link: str, q: np.ndarray) -> Pose:
-        """Attach at configuration ``q`` in every world (same relative pose in each)."""
-        self.set_config(q)
-        relative = self.world.attach(obj, link)
-        for clear in self.clear:
-            clear.world.attach(obj, link)
-            clear.carry(obj)
-        return relative
+        """Attach ``obj`` to ``link`` at configuration ``q``; its pose in the link frame."""
+        self.world.set_config(q)
+        return self.world.attach(obj, link)
 
     def detach(self, obj: str, q: np.ndarray) -> None:
-        self.set_config(q)
-        for world in self.worlds:
-            world.detach(obj)
-        for clear in self.clear:
-            clear.carry(None)
+        self.world.set_config(q)
+        self.world.detach(obj)
 
     def initial_objects(self) -> dict[str, Pose]:
         poses = dict(self.scene_poses)
@@ -373,31 +362,35 @@ class _Client:
 
     # ---- motions --------------------------------------------------------------------------
 
+    def is_clear(self, clearance: float, *configs: np.ndarray) -> bool:
+        """Whether the robot, and what it carries, keep ``clearance`` from the scene at
+        every one of ``configs``."""
+        with self.world.keeping(clearance, clearance):
+            return all(self.world.is_valid(q) for q in configs)
+
     def motion(self, cset: ControlSet, start: np.ndarray, goal: np.ndarray, purpose: str,
                report: ActionReport, *, share: float = 1.0) -> MotionResult:
-        """Plan with the largest clearance both ends allow (paths that keep away from the
-        scene survive tracking errors); at contact distance when none does or that fails.
-        ``share`` of the time limit is given to the query at contact distance."""
+        """Plan with the largest clearance both ends allow, carried object included (paths
+        that keep away from the scene survive tracking errors); at the world's own
+        clearance (contact distance) when none does or that fails. ``share`` of the time
+        limit is given to the query at contact distance."""
         from tamp_mj.motion import plan_motion
 
-        worlds: list[Any] = [self.world]
-        for clear in self.clear:
-            if clear.is_valid(start) and clear.is_valid(goal):
-                worlds.insert(0, clear)
-                break
-        for world in worlds:
-            # with clearance it is only worth a short try: the exact world is the fallback
-            limit = self.time_limit * (share if world is self.world else CLEARANCE_TIME_SHARE)
-            result = plan_motion(world, cset, start, goal, planner=self.planner,
-                                 time_limit=limit, seed=self.next_seed())
+        kept = next((c for c in self.clearances if self.is_clear(c, start, goal)), None)
+        for clearance in ([kept] if kept is not None else []) + [None]:
+            # with clearance it is only worth a short try: contact distance is the fallback
+            limit = self.time_limit * (share if clearance is None else CLEARANCE_TIME_SHARE)
+            with (nullcontext() if clearance is None
+                  else self.world.keeping(clearance, clearance)):
+                result = plan_motion(self.world, cset, start, goal, planner=self.planner,
+                                     time_limit=limit, seed=self.next_seed())
             self.times.motion_planning += result.plan_time
             self.times.simplification += result.simplify_time
             report.motions.append(MotionReport(
                 purpose, result.status.value, result.planner,
                 0 if result.path is None else len(result.path), result.checks,
                 result.plan_time, result.simplify_time,
-                world.clearance if isinstance(world, _CarriedClearance) else 0.0,
-                result.message,
+                self.world.clearance if clearance is None else clearance, result.message,
             ))
             if result.ok:
                 break
@@ -416,11 +409,11 @@ class _Client:
         q_mid, clear = None, False
         for offset in offsets:
             q = self.offset_config(cset, q_near, offset)
-            if q is not None and self.clear and self.clear[-1].is_valid(q):
+            if q is not None and self.clearances and self.is_clear(self.clearances[-1], q):
                 q_mid, clear = q, True
                 break
             q_mid = q if q_mid is None else q_mid
-        if strict and self.clear and not clear:
+        if strict and self.clearances and not clear:
             return None, NO_STRAIGHT_APPROACH
         if q_mid is not None:
             legs = ([(q_near, q_mid, f"{purpose}-first"), (q_mid, q_far, purpose)] if outward
@@ -471,18 +464,21 @@ class _Client:
         gap[2] = abs(float(np.angle(np.exp(1j * (q[2] - start[2])))))  # yaw is an angle
         if np.max(gap) <= _SAME_CONFIG:
             return q
-        result = self.motion(cset, q, start, "connect", report)
-        if not result.ok:
-            raise GroundingFailure(f"cannot reach the action's start configuration: "
-                                   f"{result.status.value} ({result.message})")
-        self.add(pieces, result.path, held, report.action)
-        assert result.path is not None
-        return result.path[-1].copy()  # the same configuration, yaw as the path has it
+        path = self.required_path(cset, q, start, "connect", report,
+                                  "cannot reach the action's start configuration")
+        self.add(pieces, path, held, report.action)
+        return path[-1].copy()  # the same configuration, yaw as the path has it
+
+    def required_path(self, cset: ControlSet, start: np.ndarray, goal: np.ndarray,
+                      purpose: str, report: ActionReport, failure: str) -> np.ndarray:
+        """The path of a motion the action cannot do without (GroundingFailure if none)."""
+        result = self.motion(cset, start, goal, purpose, report)
+        if not result.ok or result.path is None:
+            raise GroundingFailure(f"{failure}: {result.status.value} ({result.message})")
+        return result.path
 
     @staticmethod
-    def add(pieces: list[_Piece], path: np.ndarray | None, held: _Held | None,
-            action: str) -> None:
-        assert path is not None
+    def add(pieces: list[_Piece], path: np.ndarray, held: _Held | None, action: str) -> None:
         if held is None:
             pieces.append(_Piece("transit", path, None, None, action))
         else:
@@ -500,9 +496,6 @@ class _Client:
 
         return solve_ik(self.world, cset, target, q_init, seed=self.next_seed(),
                         collision_free=True)
-
-    def link_to_tool(self, link: str, q: np.ndarray) -> Pose:
-        return self.world.link_pose(link, q).inverse() * self.world.tool_pose(q)
 
     def pick_candidates(self, spec: ActionSpec, cset: ControlSet, obj: str,
                         q_region: np.ndarray) -> Iterator[tuple[str, str, np.ndarray | None]]:
@@ -530,7 +523,9 @@ class _Client:
             yield grasp.name, "config", self.config_of(cset, grasp.values, q_region)
         if spec.grasps:
             return
-        tool_in_object = held.relative.inverse() * self.link_to_tool(held.link, q_region)
+        link_to_tool = self.world.link_pose(held.link, q_region).inverse() * (
+            self.world.tool_pose(q_region))
+        tool_in_object = held.relative.inverse() * link_to_tool
         yaws = upright_yaws(float(q_region[2]) - held.base_yaw)
         drop = np.array([0.0, 0.0, RELEASE_HEIGHT])
         if spec.pose is not None:
@@ -588,13 +583,13 @@ class _Client:
         for entry, q in self.first_feasible(candidates, report):
             strict = entry.source != "config"
             if attempt(entry, q, strict):
-                entry.outcome = "chosen"
+                entry.outcome, report.chosen = "chosen", entry.name
                 return True
             if entry.outcome == NO_STRAIGHT_APPROACH:
                 deferred.append((entry, q))
         for entry, q in deferred:
             if attempt(entry, q, False):
-                entry.outcome = "chosen (no straight approach)"
+                entry.outcome, report.chosen = "chosen (no straight approach)", entry.name
                 return True
         return False
 
@@ -617,30 +612,20 @@ class _Client:
         link = resolve_link(spec.link, self.world)
         q_region = self.config_of(cset, spec.region_controls, q)
         q_region = self.connect(cset, q, q_region, pieces, report, None)
-        chosen: list[_Held] = []
+        grasped: list[_Held] = []  # what the last attempt attached
 
         def attempt(entry: CandidateReport, q_grasp: np.ndarray, strict: bool) -> bool:
-            approach, why = self.reach(cset, q_region, q_grasp, (back_off,), "approach",
-                                       report, outward=False, strict=strict)
-            if approach is None:
-                entry.outcome = why
-                return False
-            relative = self.attach(obj, link, q_grasp)
-            grasped = _Held(obj, link, entry.name, relative, float(q_grasp[2]))
-            retreat, why = self.reach(cset, q_region, q_grasp, (lift, back_off), "retreat",
-                                      report, outward=True, strict=strict)
-            if retreat is None:
-                self.detach(obj, q_grasp)
-                entry.outcome = why
-                return False
-            self.add(pieces, approach, None, report.action)
-            self.add(pieces, retreat, grasped, report.action)
-            chosen.append(grasped)
-            return True
+            def grasp() -> _Held:
+                relative = self.attach(obj, link, q_grasp)
+                grasped[:] = [_Held(obj, link, entry.name, relative, float(q_grasp[2]))]
+                return grasped[0]
+
+            return self.visit(cset, q_region, q_grasp, entry, report, pieces, strict,
+                              approach=(back_off,), retreat=(lift, back_off), held=None,
+                              change=grasp, undo=lambda: self.detach(obj, q_grasp))
 
         if self.choose(self.pick_candidates(spec, cset, obj, q_region), report, attempt):
-            report.chosen = chosen[0].grasp
-            return q_region, chosen[0]
+            return q_region, grasped[0]
         raise GroundingFailure(_no_candidate(report, "grasp"))
 
     def place(self, match: ActionMatch, q: np.ndarray, held: _Held | None,
@@ -654,28 +639,44 @@ class _Client:
         cset = self.control_set(spec.control_file)
         q_region = self.config_of(cset, spec.region_controls, q)
         q_region = self.connect(cset, q, q_region, pieces, report, held)
+        carried = held
+
         def attempt(entry: CandidateReport, q_place: np.ndarray, strict: bool) -> bool:
-            approach, why = self.reach(cset, q_region, q_place, (lift, back_off), "approach",
-                                       report, outward=False, strict=strict)
-            if approach is None:
-                entry.outcome = why
-                return False
-            self.detach(obj, q_place)
-            retreat, why = self.reach(cset, q_region, q_place, (back_off, lift), "retreat",
-                                      report, outward=True, strict=strict)
-            if retreat is None:
-                self.attach(obj, held.link, q_place)
-                entry.outcome = why
-                return False
-            self.add(pieces, approach, held, report.action)
-            self.add(pieces, retreat, None, report.action)
-            report.chosen = entry.name
-            return True
+            def release() -> None:
+                self.detach(obj, q_place)
+
+            return self.visit(cset, q_region, q_place, entry, report, pieces, strict,
+                              approach=(lift, back_off), retreat=(back_off, lift), held=carried,
+                              change=release, undo=lambda: self.attach(obj, carried.link, q_place))
 
         if self.choose(self.place_candidates(spec, cset, held, q_region), report, attempt):
             report.object_pose = self.world.object_pose(obj).to_xyz_xyzw()
             return q_region, None
         raise GroundingFailure(_no_candidate(report, "place configuration"))
+
+    def visit(self, cset: ControlSet, q_region: np.ndarray, q_near: np.ndarray,
+              entry: CandidateReport, report: ActionReport, pieces: list[_Piece], strict: bool,
+              *, approach: tuple[Offset, ...], retreat: tuple[Offset, ...], held: _Held | None,
+              change: Callable[[], _Held | None], undo: Callable[[], object]) -> bool:
+        """Region configuration -> grasp or place configuration ``q_near`` -> region
+        configuration, holding ``held`` on the way in and what ``change()`` (attach or
+        detach at ``q_near``) returns on the way out. Adds both paths and returns True, or
+        reverts the change (``undo()``), records why in ``entry`` and returns False."""
+        path_in, why = self.reach(cset, q_region, q_near, approach, "approach", report,
+                                  outward=False, strict=strict)
+        if path_in is None:
+            entry.outcome = why
+            return False
+        held_out = change()
+        path_out, why = self.reach(cset, q_region, q_near, retreat, "retreat", report,
+                                   outward=True, strict=strict)
+        if path_out is None:
+            undo()
+            entry.outcome = why
+            return False
+        self.add(pieces, path_in, held, report.action)
+        self.add(pieces, path_out, held_out, report.action)
+        return True
 
     def move(self, match: ActionMatch, q: np.ndarray, held: _Held | None,
              pieces: list[_Piece], report: ActionReport) -> tuple[np.ndarray, _Held | None]:
@@ -685,13 +686,10 @@ class _Client:
         q_from = self.config_of(cset, match.from_controls, q)
         q_to = self.config_of(cset, match.to_controls, q)
         q_from = self.connect(cset, q, q_from, pieces, report, held)
-        result = self.motion(cset, q_from, q_to, "move", report)
-        if not result.ok:
-            raise GroundingFailure(f"no base path: {result.status.value} ({result.message})")
-        self.add(pieces, result.path, held, report.action)
+        path = self.required_path(cset, q_from, q_to, "move", report, "no base path")
+        self.add(pieces, path, held, report.action)
         report.chosen = "to" if not match.reversed else "to (Move used in reverse)"
-        assert result.path is not None
-        return result.path[-1].copy(), held  # a wrapped yaw stays as the path left it
+        return path[-1].copy(), held  # a wrapped yaw stays as the path left it
 
     def ground(self, plan: list[GroundAction]) -> tuple[list[_Piece], RoundReport]:
         """Ground a whole task plan from the initial state."""
@@ -715,112 +713,17 @@ class _Client:
                 handler = handlers.get(match.spec.kind)
                 if handler is None:
                     raise GroundingFailure(f"no grounding for {match.spec.kind!r} actions")
+                before = len(pieces)
                 q, held = handler(match, q, held, pieces, report)
-                self.set_config(q)
+                if len(pieces) > before:
+                    pieces[-1].ends = True
+                self.world.set_config(q)
             except GroundingFailure as exc:
                 report.reason = str(exc)
                 return pieces, RoundReport([str(a) for a in plan], label, report.reason,
                                            reports)
             report.ok = True
         return pieces, RoundReport([str(a) for a in plan], None, "", reports)
-
-
-def clearance_world(scene: Path, clearance: float) -> World:
-    """``World.load(scene, clearance=clearance)`` that keeps the clearance for every geom
-    (cached per scene file version: the client resets a world's state before using it).
-
-    World sets the margins after compiling, but MuJoCo's midphase prunes geom pairs of
-    multi-geom bodies with bounding boxes computed at compile time, so a margin added later
-    is ignored there (a finger 3.5 mm from a glass bowl passes a 2 cm check). Compiling a copy
-    of the scene with the margin on every geom inflates those boxes; World then sets the
-    margins it wants (0 for the robot's own pairs) as usual.
-    """
-    return _clearance_world(str(scene.resolve()), scene.stat().st_mtime_ns, clearance)
-
-
-@functools.lru_cache(maxsize=8)
-def _clearance_world(scene: str, mtime_ns: int, clearance: float) -> World:
-    import tempfile
-
-    import mujoco
-
-    from tamp_mj.world import World
-
-    spec = mujoco.MjSpec.from_file(scene)
-    for geom in spec.geoms:
-        geom.margin = max(float(geom.margin), clearance)
-    with tempfile.TemporaryDirectory() as folder:
-        inflated = Path(folder) / Path(scene).name
-        inflated.write_text(spec.to_xml())
-        return World.load(inflated, clearance=clearance)
-
-
-class _CarriedClearance:
-    """``is_valid`` of a world that also keeps the carried object ``clearance`` from the scene.
-
-    World exempts contacts between a carried object and the static scene down to -2 mm, so
-    that an object can be grasped where it rests; away from its support the client wants
-    clearance for the object too. This checks the object's collision geoms, at the pose its
-    link carries them, against every other collidable geom except the robot's (on a copy of
-    the physics model, with the object's geoms given the clearance as margin).
-    """
-
-    def __init__(self, world: World, clearance: float) -> None:
-        import copy
-
-        import mujoco
-
-        self._mj = mujoco
-        self.world = world
-        self.model = copy.deepcopy(world.physics_model)
-        self.data = mujoco.MjData(self.model)
-        self.clearance = clearance
-        robot = {self.model.body(name).id for name in world.robot.links}
-        self._scene_geoms = [
-            g for g in range(self.model.ngeom)
-            if int(self.model.geom_bodyid[g]) not in robot
-            and (self.model.geom_contype[g] or self.model.geom_conaffinity[g])
-        ]
-        self._carried: tuple[str, int, Pose] | None = None  # link, qpos address, relative
-
-    def carry(self, obj: str | None) -> None:
-        """Check ``obj`` (attached in ``world``) from now on; None: nothing carried."""
-        m = self.model
-        m.geom_contype[:] = 0
-        m.geom_conaffinity[:] = 0
-        m.geom_margin[:] = 0.0
-        self._carried = None
-        if obj is not None:
-            body = m.body(obj).id
-            for g in self._scene_geoms:
-                if int(m.geom_bodyid[g]) == body:
-                    m.geom_contype[g], m.geom_margin[g] = 2, self.clearance
-                else:
-                    m.geom_conaffinity[g] = 2
-            attachment = self.world.attached[obj]
-            adr = int(m.jnt_qposadr[m.joint(f"{obj}_joint").id])
-            self._carried = (attachment.link, adr, attachment.relative)
-        for b in range(m.nbody):
-            geoms = slice(int(m.body_geomadr[b]), int(m.body_geomadr[b] + m.body_geomnum[b]))
-            m.body_contype[b] = int(np.bitwise_or.reduce(m.geom_contype[geoms], initial=0))
-            m.body_conaffinity[b] = int(np.bitwise_or.reduce(m.geom_conaffinity[geoms],
-                                                             initial=0))
-
-    def is_valid(self, q: np.ndarray) -> bool:
-        if not self.world.is_valid(q):
-            return False
-        if self._carried is None:
-            return True
-        link, adr, relative = self._carried
-        pose = self.world.link_pose(link, q) * relative
-        self.data.qpos[adr:adr + 3] = pose.pos
-        self.data.qpos[adr + 3:adr + 7] = pose.quat
-        self._mj.mj_kinematics(self.model, self.data)
-        self._mj.mj_collision(self.model, self.data)
-        return self.data.ncon == 0
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self.world, name)
 
 
 def object_cylinder(world: World, obj: str, obj_pose: Pose) -> tuple[Pose, float, float]:
@@ -873,25 +776,47 @@ def _no_candidate(report: ActionReport, what: str) -> str:
     return f"no feasible {what} ({tried})"
 
 
+@dataclass(slots=True)
+class _Block:
+    """A task-file segment being assembled from pieces."""
+
+    kind: str
+    rows: list[np.ndarray]
+    object: str | None
+    link: str | None
+    actions: list[str]
+    marks: list[tuple[int, str]] = field(default_factory=list)
+
+    def segment(self) -> Segment:
+        return Segment(self.kind, np.vstack(self.rows), self.object, self.link,  # type: ignore[arg-type]
+                       " ".join(self.actions), tuple(self.marks))
+
+
 def _segments(pieces: list[_Piece]) -> list[Segment]:
     """Task-file segments: one Transfer per carried stretch (Kautham's MOVE extends the
-    open Transfer), transits merged within an action."""
-    merged: list[_Piece] = []
+    open Transfer), transits merged within an action; each segment marks the rows where
+    actions end (a Transfer spans the end of a pick, a move and the start of a place)."""
+    blocks: list[_Block] = []
+    length = 0  # rows of the last block
     for piece in pieces:
-        last = merged[-1] if merged else None
-        joinable = last is not None and last.kind == piece.kind and (
-            (piece.kind == "transfer" and (last.object, last.link) == (piece.object, piece.link))
-            or last.action == piece.action
-        )
-        if last is not None and np.max(np.abs(last.path[-1] - piece.path[0])) > 1e-6:
+        last = blocks[-1] if blocks else None
+        if last is not None and np.max(np.abs(last.rows[-1][-1] - piece.path[0])) > 1e-6:
             raise TampError(f"internal: {piece.action} starts away from where the robot is")
-        if last is not None and joinable:
-            last.path = np.vstack([last.path, piece.path[1:]])
-            if piece.action not in last.action:
-                last.action = f"{last.action} {piece.action}"
+        if last is not None and last.kind == piece.kind and (
+            (piece.kind == "transfer" and (last.object, last.link) == (piece.object, piece.link))
+            or last.actions[-1] == piece.action
+        ):
+            last.rows.append(piece.path[1:])
+            length += len(piece.path) - 1
+            if piece.action not in last.actions:
+                last.actions.append(piece.action)
         else:
-            merged.append(_Piece(piece.kind, piece.path, piece.object, piece.link, piece.action))
-    return [Segment(p.kind, p.path, p.object, p.link, p.action) for p in merged]  # type: ignore[arg-type]
+            last = _Block(piece.kind, [piece.path], piece.object, piece.link, [piece.action])
+            blocks.append(last)
+            length = len(piece.path)
+        if piece.ends:
+            last.marks.append((length - 1, piece.action))
+    return [b.segment() for b in blocks]
 
 
 def solve(
@@ -908,9 +833,11 @@ def solve(
 
     ``time_limit`` bounds each motion query and the task planner. A configuration given as
     a path is parsed and validated first (:class:`ConfigError` on the first problem).
-    ``world`` reuses a loaded scene (its state is changed). A motion keeps the largest of
+    ``world`` reuses a loaded scene (its state is changed; its clearances are raised for
+    clearance queries and restored after each). A motion keeps the largest of
     ``clearances`` (m) from the scene that its two ends allow, carried object included, and
-    is planned at contact distance when none does (or none is given).
+    is planned at the world's own clearance (contact distance for a plain
+    ``World.load``) when none does (or none is given).
     """
     from tamp_mj.motion import resolve_planner
     from tamp_mj.task import PlanStatus, parse_domain, parse_problem, plan
@@ -928,12 +855,8 @@ def solve(
     assert config.domain is not None and config.problem is not None
     domain = quiet(parse_domain, config.domain.path)
     problem = quiet(parse_problem, config.problem.path, domain)
-    clear = []
-    if config.scene is not None:
-        clear = [_CarriedClearance(clearance_world(config.scene.path, c), c)
-                 for c in sorted(clearances, reverse=True) if c > 0]
-    client = _Client(config, world, clear, seed=seed, planner=planner, time_limit=time_limit,
-                     times=times)
+    client = _Client(config, world, clearances, seed=seed, planner=planner,
+                     time_limit=time_limit, times=times)
     forbidden: set[tuple[str, ...]] = set()
     rounds: list[RoundReport] = []
 

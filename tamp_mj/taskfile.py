@@ -7,9 +7,19 @@ Layout (kautham_formats.md §c, with names instead of Kautham's integer indices)
       <Initialstate>
         <Object object="cokecan_2">x y z qx qy qz qw</Object> ...
       </Initialstate>
-      <Transit action="(move tiago countera counterb)"> <Conf>row</Conf> ... </Transit>
-      <Transfer object="cokecan_2" robot="tiago" link="arm_7_link" action="..."> ... </Transfer>
+      <Transit action="(pick tiago redcan countera)"> <Conf>row</Conf> ... </Transit>
+      <Transfer object="cokecan_2" robot="tiago" link="arm_7_link" action="...">
+        <Conf>row</Conf> ... <Conf ends="(pick tiago redcan countera)">row</Conf> ...
+      </Transfer>
     </Task>
+
+``action`` (on a segment) lists the actions the segment belongs to. ``ends`` (on a row) says
+that the named action ends there: a Transfer spans the end of a pick, the move and the start
+of a place, so its single label cannot say where one action stops and the next begins (the
+keyframe strip has one panel per action). Several actions ending on one row are separated by
+a newline (written ``&#10;``). Both are extra attributes: a Kautham reader, which reads the
+numbers of every ``<Conf>`` and the three Transfer attributes, ignores them; a file without
+``ends`` reads as segments without marks.
 
 Every ``<Conf>`` row holds 19 numbers: the base pose ``x y z qx qy qz qw`` (world frame,
 z = 0, a pure yaw quaternion, scalar last), then the 12 non-base joints in
@@ -50,13 +60,18 @@ _TAGS: dict[str, SegmentKind] = {"Transit": "transit", "Transfer": "transfer"}
 
 @dataclass(frozen=True, slots=True, eq=False)
 class Segment:
-    """One block of a task file: a path, holding ``object`` on ``link`` when a transfer."""
+    """One block of a task file: a path, holding ``object`` on ``link`` when a transfer.
+
+    ``marks``: (row index, action) for every action that ends inside this segment, in
+    order; the robot is at ``path[row]`` when that action is done.
+    """
 
     kind: SegmentKind
     path: np.ndarray  # (N, 15) configurations in ROBOT_JOINTS order
     object: str | None = None
     link: str | None = None
     action: str = ""
+    marks: tuple[tuple[int, str], ...] = ()
 
     def __post_init__(self) -> None:
         path = np.array(self.path, dtype=float)
@@ -66,8 +81,16 @@ class Segment:
             raise ConfigError(f"segment kind must be transit or transfer, got {self.kind!r}")
         if self.kind == "transfer" and not (self.object and self.link):
             raise ConfigError("a transfer segment needs an object and a link")
+        marks = tuple((int(row), str(action)) for row, action in self.marks)
+        rows = [row for row, _ in marks]
+        if any(not 0 <= r < len(path) for r in rows) or rows != sorted(rows):
+            raise ConfigError(f"segment marks must be rows 0..{len(path) - 1} in order, "
+                              f"got {rows}")
+        if any(not action or "\n" in action for _, action in marks):
+            raise ConfigError("a segment mark needs an action name without newlines")
         path.flags.writeable = False
         object.__setattr__(self, "path", path)
+        object.__setattr__(self, "marks", marks)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -109,8 +132,14 @@ def write_taskfile(plan: TaskPlan, path: str | Path) -> None:
             block = etree.SubElement(root, "Transit")
         if seg.action:
             block.set("action", seg.action)
-        for q in seg.path:
-            etree.SubElement(block, "Conf").text = _row_text(q)
+        ends: dict[int, list[str]] = {}
+        for row, action in seg.marks:
+            ends.setdefault(row, []).append(action)
+        for i, q in enumerate(seg.path):
+            conf = etree.SubElement(block, "Conf")
+            conf.text = _row_text(q)
+            if i in ends:
+                conf.set("ends", "\n".join(ends[i]))
     text = etree.tostring(root, pretty_print=True, xml_declaration=True, encoding="UTF-8")
     Path(path).write_bytes(text)
 
@@ -156,12 +185,19 @@ class _Reader:
 
     def segment(self, elem: etree._Element) -> Segment:
         kind = _TAGS[elem.tag]
-        confs = []
+        confs: list[np.ndarray] = []
+        marks: list[tuple[int, str]] = []
         for child in elem:
             if not isinstance(child.tag, str):
                 continue  # comments
             if child.tag != "Conf":
                 raise self.error(f"unexpected <{child.tag}> in <{elem.tag}>", child)
+            ends = child.get("ends")
+            if ends is not None:
+                actions = [a for a in ends.split("\n") if a.strip()]
+                if not actions:
+                    raise self.error("ends= names no action", child)
+                marks += [(len(confs), a) for a in actions]
             confs.append(self.config(child))
         if not confs:
             raise self.error(f"<{elem.tag}> has no <Conf> rows", elem)
@@ -171,7 +207,7 @@ class _Reader:
             missing = [a for a, v in (("object", obj), ("link", link)) if not v]
             if missing:
                 raise self.error(f"<Transfer> lacks attribute(s) {', '.join(missing)}", elem)
-        return Segment(kind, np.array(confs), obj, link, elem.get("action", ""))
+        return Segment(kind, np.array(confs), obj, link, elem.get("action", ""), tuple(marks))
 
     def read(self) -> TaskPlan:
         try:

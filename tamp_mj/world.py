@@ -11,11 +11,29 @@ The scene convention (see assets/tiago_kitchen/tiago.xml) is: the robot is the s
 ``base_link``; robot geoms with contype bit 1 are the arm (they also collide with the robot
 body and the floor), other robot geoms are the body; movable objects are bodies with a free
 joint; everything else that collides is static, and static planes are the floor.
+
+Clearances. ``clearance`` is how far the robot keeps from everything that is not itself (the
+static scene, the floor, resting objects); ``carried_clearance`` is how far a carried object
+keeps from the static scene, the floor and the resting objects. With a carried clearance of 0
+an attached object may rest on (sink up to ``RESTING_TOLERANCE`` into) the static scene, so
+pick and place configurations, where it stands on its support, are valid; away from its
+support a caller that wants the object kept clear says so with a positive carried clearance
+(``set_clearance`` / ``keeping``). Only the caller knows where the supports are: the world
+cannot tell the counter an object is put down on from one it is carried past. Self-collision
+and the carried object against the robot always use contact distance.
+
+Both are contact margins on the robot's surroundings (MuJoCo uses the larger margin of a
+pair), so one ``mj_collision`` finds every pair closer than the larger of the two; a pair
+whose own limit is smaller is then filtered by its distance. MuJoCo prunes the geom pairs of
+two bodies with ``body_margin``, the largest margin of a body's geoms cached at compile time,
+so whenever margins change that cache is recomputed (it is the only compiled quantity that
+depends on margins: a spec compiled with the same margins gives the same model).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
@@ -63,6 +81,8 @@ _AFFINITY = {
     _OBJECT: _ARM | _BODY | _GHOST,
     _GHOST: _ARM | _BODY | _STATIC | _OBJECT | _FLOOR,
 }
+_ROBOT = (_ARM, _BODY)
+_SURROUNDINGS = (_STATIC, _FLOOR, _OBJECT)  # what the clearances are kept from
 
 
 @dataclass(frozen=True, slots=True)
@@ -126,7 +146,7 @@ def _body_pose(data: mujoco.MjData, body: int) -> Pose:
 class World:
     """Robot + scene for planning; see the module docstring for the two models."""
 
-    def __init__(self, spec_path: Path, clearance: float) -> None:
+    def __init__(self, spec_path: Path, clearance: float, carried_clearance: float) -> None:
         self.path = spec_path
         try:
             physics_spec = mujoco.MjSpec.from_file(str(spec_path))
@@ -175,13 +195,14 @@ class World:
             for g, source in zip(geoms, physics_geoms[obj], strict=True):
                 self._ghost_label[g] = _name(pm, mujoco.mjtObj.mjOBJ_GEOM, source) or obj
         self._geom_label = [self._label(g) for g in range(m.ngeom)]
-        self._assign_collision_groups(clearance)
+        self._assign_collision_groups()
 
         adr = self.robot.qpos_adr
         contiguous = bool(np.all(np.diff(adr) == 1))
         self._qsel: slice | np.ndarray = slice(int(adr[0]), int(adr[-1]) + 1) if contiguous else adr
         self._attached: dict[str, Attachment] = {}
         self.attached: Mapping[str, Attachment] = MappingProxyType(self._attached)
+        self.set_clearance(clearance, carried_clearance)
 
         key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "home")
         if key >= 0:
@@ -192,16 +213,16 @@ class World:
         mujoco.mj_kinematics(m, self._data)
 
     @classmethod
-    def load(cls, scene: str | Path, *, clearance: float = 0.0) -> World:
+    def load(cls, scene: str | Path, *, clearance: float = 0.0,
+             carried_clearance: float = 0.0) -> World:
         """Load an MJCF scene; the state starts at keyframe ``home`` if the scene has one.
 
-        ``clearance`` (m) makes the robot count as colliding when closer than that to the
-        scene or an object (self-collision and carried objects against the scene use 0).
+        ``clearance`` / ``carried_clearance`` (m): see :meth:`set_clearance`.
         """
         path = Path(scene)
         if not path.is_file():
             raise ModelError(f"scene file not found: {path}")
-        return cls(path, float(clearance))
+        return cls(path, float(clearance), float(carried_clearance))
 
     # ----------------------------------------------------------------------- construction
 
@@ -311,7 +332,7 @@ class World:
             m, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[g])
         )
 
-    def _assign_collision_groups(self, clearance: float) -> None:
+    def _assign_collision_groups(self) -> None:
         m = self.model
         root = m.body(ROBOT_ROOT).id
         object_bodies = set(self._object_body.values())
@@ -331,10 +352,11 @@ class World:
             self._group[g] = group
             m.geom_contype[g] = group
             m.geom_conaffinity[g] = _AFFINITY[group] if group else 0
-            # MuJoCo uses the larger margin of a pair: putting the clearance on the robot's
-            # surroundings keeps it off the robot's (tight) self-pairs.
-            m.geom_margin[g] = clearance if group in (_STATIC, _FLOOR, _OBJECT) else 0.0
             m.geom_gap[g] = 0.0
+        # MuJoCo uses the larger margin of a pair: putting the clearances on the robot's
+        # surroundings keeps them off the robot's (tight) self-pairs and the carried object
+        # against the fingers. Ghosts are never surroundings, whatever they carry.
+        self._surroundings = np.isin(self._group, _SURROUNDINGS)
         for b in range(m.nbody):
             self._refresh_body_bits(b)
 
@@ -346,6 +368,59 @@ class World:
         geoms = slice(first, first + count) if count else slice(0, 0)
         m.body_contype[body] = int(np.bitwise_or.reduce(m.geom_contype[geoms], initial=0))
         m.body_conaffinity[body] = int(np.bitwise_or.reduce(m.geom_conaffinity[geoms], initial=0))
+
+    # ----------------------------------------------------------------------- clearance
+
+    @property
+    def clearance(self) -> float:
+        """Distance (m) the robot keeps from its surroundings (scene, floor, resting objects)."""
+        return self._clearance
+
+    @property
+    def carried_clearance(self) -> float:
+        """Distance (m) a carried object keeps from the robot's surroundings; 0: it may rest
+        on the static scene."""
+        return self._carried_clearance
+
+    def set_clearance(self, clearance: float, carried_clearance: float = 0.0) -> None:
+        """From now on the robot counts as colliding when closer than ``clearance`` to its
+        surroundings, and an attached object when closer than ``carried_clearance`` (0: it
+        may touch, or sink up to RESTING_TOLERANCE into, the static scene and the floor, as
+        at pick and place time; resting objects it may only touch). Self-collision and the
+        carried object against the robot use contact distance."""
+        if not (clearance >= 0.0 and carried_clearance >= 0.0):
+            raise ModelError(f"clearances must be >= 0, got {clearance}, {carried_clearance}")
+        m = self.model
+        margin = max(clearance, carried_clearance)
+        m.geom_margin[:] = np.where(self._surroundings, margin, 0.0)
+        m.body_margin[:] = 0.0  # the compile-time cache the midphase prunes with
+        np.maximum.at(m.body_margin, m.geom_bodyid, m.geom_margin)
+
+        def limit(own: float) -> float:
+            # contacts are found up to the margin; a pair with a smaller limit is filtered
+            return own if own < margin else np.inf
+
+        self._limit = np.full(2 * _FLOOR, np.inf)  # by OR of the pair's groups
+        for robot in _ROBOT:
+            for other in _SURROUNDINGS:
+                self._limit[robot | other] = limit(clearance)
+        resting = -RESTING_TOLERANCE if carried_clearance == 0.0 else limit(carried_clearance)
+        self._limit[_GHOST | _STATIC] = self._limit[_GHOST | _FLOOR] = resting
+        self._limit[_GHOST | _OBJECT] = limit(carried_clearance)
+        self._filter_free = clearance < margin
+        self._filter_carrying = bool(np.isfinite(self._limit).any())
+        self._clearance, self._carried_clearance = float(clearance), float(carried_clearance)
+
+    @contextmanager
+    def keeping(self, clearance: float, carried_clearance: float = 0.0) -> Iterator[World]:
+        """``set_clearance`` for the duration of a ``with`` block; the previous clearances
+        are restored after it."""
+        before = self._clearance, self._carried_clearance
+        self.set_clearance(clearance, carried_clearance)
+        try:
+            yield self
+        finally:
+            self.set_clearance(*before)
 
     # ----------------------------------------------------------------------- state
 
@@ -432,17 +507,16 @@ class World:
         mujoco.mj_collision(self.model, d)
         if d.ncon == 0:
             return True
-        return bool(self._attached) and not self._blocking_contacts(d).size
+        if not (self._filter_carrying if self._attached else self._filter_free):
+            return False  # every contact found is closer than its pair's limit
+        return not self._blocking_contacts(d).size
 
     def _blocking_contacts(self, d: mujoco.MjData) -> np.ndarray:
-        """Indices of contacts that are not an attached object resting on the static scene."""
+        """Indices of contacts closer than their pair's limit (see :meth:`set_clearance`)."""
         n = d.ncon
         geoms = d.contact.geom[:n]
         pair = self._group[geoms[:, 0]] | self._group[geoms[:, 1]]
-        resting = ((pair == _GHOST | _STATIC) | (pair == _GHOST | _FLOOR)) & (
-            d.contact.dist[:n] > -RESTING_TOLERANCE
-        )
-        return np.flatnonzero(~resting)
+        return np.flatnonzero(d.contact.dist[:n] < self._limit[pair])
 
     def collisions(self, q: Sequence[float] | np.ndarray) -> list[tuple[str, str]]:
         """Named pairs (geom name, or body name for unnamed geoms) in contact at ``q``."""

@@ -4,7 +4,8 @@ check where the objects really ended up.
 The goal poses below are written from the scene's geometry, not read back from the planner:
 
 * The robot stands at counter A at (1.20, -1.20) facing +y and at counter B at (-0.15, 0.30)
-  facing -x (kitchen_facts.md §3). A Place that reuses its Pick's arm configuration (the
+  facing -x (kitchen_facts.md §3); greycan_detour adds the west side of counter A,
+  (0.30, -0.03) facing +x. A Place that reuses its Pick's arm configuration (the
   paper's top grasp, and the other Graspconf instances) releases the object where it stood
   relative to the base at the pick: turned by +90 degrees about the vertical with the base
   (:func:`relocated`).
@@ -38,14 +39,17 @@ UNMOVED_TOLERANCE = 0.005  # m
 WORKTOP_Z = 0.902  # both counters' top surface (kitchen_facts.md §2)
 
 BASE_A = (1.20, -1.20, math.pi / 2)
+BASE_A_WEST = (0.30, -0.03, 0.0)
 BASE_B = (-0.15, 0.30, math.pi)
 
 
-def relocated(x: float, y: float) -> tuple[float, float, float]:
-    """Where an object at (x, y) on counter A lands when the arm configuration that picked
-    it places it at counter B: same position relative to the base. Returns (x, y, yaw)."""
-    turn = BASE_B[2] - BASE_A[2]
-    dx, dy = x - BASE_A[0], y - BASE_A[1]
+def relocated(x: float, y: float, base: tuple[float, float, float] = BASE_A,
+              ) -> tuple[float, float, float]:
+    """Where an object at (x, y) lands when the arm configuration that picked it with the
+    base at ``base`` places it at counter B: same position relative to the base. Returns
+    (x, y, yaw)."""
+    turn = BASE_B[2] - base[2]
+    dx, dy = x - base[0], y - base[1]
     c, s = math.cos(turn), math.sin(turn)
     return BASE_B[0] + c * dx - s * dy, BASE_B[1] + s * dx + c * dy, turn
 
@@ -60,8 +64,8 @@ class Goal:
     box: tuple[float, float, float, float] | None = None
 
 
-def _relocated_goal(x: float, y: float) -> Goal:
-    gx, gy, yaw = relocated(x, y)
+def _relocated_goal(x: float, y: float, base: tuple[float, float, float] = BASE_A) -> Goal:
+    gx, gy, yaw = relocated(x, y, base)
     return Goal((gx, gy, WORKTOP_Z), yaw)
 
 
@@ -88,8 +92,9 @@ GOALS: dict[str, dict[str, Goal]] = {
                                         box=(-1.00, -0.90, 0.25, 0.40))},
     "redcan_pose": {"cokecan_2": Goal((-0.95, 0.40, WORKTOP_Z), None)},
     "glass": {"glass_2": Goal((-0.95, 0.40, WORKTOP_Z), None)},
+    "greycan_detour": {"cokecan_1": _relocated_goal(1.10, 0.00, BASE_A_WEST)},  # (-0.95, 0.27)
 }
-PLAN_LENGTH = {"twocans": 7}
+PLAN_LENGTH = {"twocans": 7, "greycan_detour": 4}
 CHOSEN = {
     "redcan": ("topgrasp", "to", "topgrasp"),
     "twocans": ("top", "to", "top", "to", "top", "to", "top"),
@@ -97,7 +102,10 @@ CHOSEN = {
     "redcan_region": ("topgrasp", "to", "region"),
     "redcan_pose": ("cylinder", "to", "pose"),
     "glass": ("stem", "to", "pose"),
+    "greycan_detour": ("to", "topgrasp", "to", "topgrasp"),
 }
+#: Instances solved only after backtracking: the ground action the first task plan fails at.
+BACKTRACKED = {"greycan_detour": "(pick Tiago greycan counterA)"}
 INFEASIBLE = "redcan_fridge"
 
 FEASIBLE_RUNS = [(name, seed) for name in GOALS for seed in SEEDS]
@@ -135,6 +143,8 @@ def test_instance_solves_and_executes(name: str, seed: int) -> None:
 
     result = solve(get_instance(name).config, seed=seed)
     assert result.ok, result.reason
+    assert [r.failed_action for r in result.rounds] == [
+        *([BACKTRACKED[name]] if name in BACKTRACKED else []), None]
     assert result.plan is not None and len(result.plan) == PLAN_LENGTH.get(name, 3)
     chosen = tuple(a.chosen or "" for a in result.actions)
     for got, prefix in zip(chosen, CHOSEN[name], strict=True):
@@ -242,3 +252,13 @@ def test_script_writes_outputs(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert report["instance"] == "redcan" and report["status"] == "solved"
     assert report["execution"]["success"] is True
     assert "execution" in capsys.readouterr().out
+
+
+def test_script_reports_the_infeasible_instance(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    assert _script().main([INFEASIBLE, "--out", str(tmp_path), "--no-video"]) == 1
+    out = tmp_path / INFEASIBLE
+    assert {p.name for p in out.iterdir()} == {"report.json"}
+    report = json.loads(out.joinpath("report.json").read_text())
+    assert report["status"] == "geometry_failed" and "execution" not in report
+    assert "infeasible as documented" in capsys.readouterr().out

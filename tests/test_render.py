@@ -123,7 +123,42 @@ def test_simulated_clip_and_keyframes(backend: str, tmp_path: Path) -> None:
     assert frames.shape[1:] == (height, width, 3)
     # frame k shows time k / fps, from t = 0 to the end of the replay
     assert len(frames) == int(report.sim_time * fps + 1e-6) + 1
-    assert iio.imread(keys).shape[1] == len(plan.segments) * width
+    assert iio.imread(keys).shape[1] == len(plan.segments) * width  # no marks: per segment
+
+    # marks: one panel per action, wherever in its segment it ends
+    up = np.array(home)
+    up[3] = 0.3  # torso up: a change the camera sees
+    marked = TaskPlan(KITCHEN_SCENE, {}, [
+        Segment("transit", np.array([home, up, home]), action="(up tiago) (down tiago)",
+                marks=((1, "(up tiago)"), (2, "(down tiago)"))),
+        Segment("transit", np.array([home, up]), action="(up tiago)",
+                marks=((1, "(up tiago)"),)),
+    ])
+    report = simulate(marked, keyframes=keys, camera="follow", width=width, height=height)
+    assert report.success, report.reasons
+    strip = iio.imread(keys).astype(int)
+    assert strip.shape[1] == 3 * width
+    up_inside, down, up_at_end = (strip[:height, i * width:(i + 1) * width] for i in range(3))
+    # the first panel was taken on the way, when the torso was up: it looks like the last
+    assert np.abs(up_inside - up_at_end).mean() < 0.5 * np.abs(up_inside - down).mean()
+
+
+@pytest.mark.slow
+def test_paper_task_strip_has_one_panel_per_action(backend: str, tmp_path: Path) -> None:
+    import imageio.v3 as iio
+
+    from tamp_mj.paths import KITCHEN_CONFIGS
+    from tamp_mj.sim import simulate
+    from tamp_mj.tamp import solve
+
+    result = solve(KITCHEN_CONFIGS / "tampconfig_redcan.xml", seed=0)
+    assert result.ok and result.task_plan is not None and result.plan is not None
+    keys = tmp_path / "keys.png"
+    width, height = 160, 120
+    report = simulate(result.task_plan, keyframes=keys, width=width, height=height)
+    assert report.success, report.reasons
+    assert len(result.plan) == 3 and len(result.segments) == 3
+    assert iio.imread(keys).shape[1] == len(result.plan) * width
 
 
 def test_missing_backend_error_names_the_packages(monkeypatch: pytest.MonkeyPatch) -> None:

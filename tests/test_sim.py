@@ -104,6 +104,18 @@ def test_time_parameterization_respects_limits_and_ends_at_rest() -> None:
     assert single.duration == 0.0 and np.allclose(single.sample([0.0, 1.0]), path[0])
 
 
+def test_row_times_say_when_each_input_row_is_reached() -> None:
+    vmax, amax = _limits()
+    rows = np.array([_q(a) for a in (HOME, RAISED, RAISED, BESIDE, GRASP)])  # one repeated
+    traj = time_parameterize(rows, vmax, amax)
+    assert traj.row_times.shape == (5,)
+    assert traj.row_times[0] == 0.0 and traj.row_times[-1] == traj.duration
+    assert traj.row_times[1] == traj.row_times[2]  # no time passes on a repeated row
+    assert np.all(np.diff(traj.row_times[[0, 1, 3, 4]]) > 0)
+    np.testing.assert_allclose(traj.sample(traj.row_times), rows, atol=1e-9)
+    assert np.all(time_parameterize(rows[:1].repeat(3, axis=0), vmax, amax).row_times == 0)
+
+
 @pytest.mark.slow
 def test_pick_and_place_moves_the_can_to_the_expected_pose() -> None:
     report = simulate(pick_place_plan())

@@ -116,8 +116,8 @@ def test_paper_kitchen_task_solves_and_round_trips(tmp_path: Path) -> None:
     assert result.task_plan is not None
     write_taskfile(result.task_plan, tmp_path / "taskfile.xml")
     back = read_taskfile(tmp_path / "taskfile.xml")
-    assert [(s.kind, s.object, s.link) for s in back.segments] == [
-        (s.kind, s.object, s.link) for s in result.segments
+    assert [(s.kind, s.object, s.link, s.marks) for s in back.segments] == [
+        (s.kind, s.object, s.link, s.marks) for s in result.segments
     ]
     for a, b in zip(back.segments, result.segments, strict=True):
         np.testing.assert_allclose(np.delete(a.path, 2, axis=1), np.delete(b.path, 2, axis=1),
@@ -125,6 +125,22 @@ def test_paper_kitchen_task_solves_and_round_trips(tmp_path: Path) -> None:
         yaw_error = np.angle(np.exp(1j * (a.path[:, 2] - b.path[:, 2])))  # yaw is an angle
         np.testing.assert_allclose(yaw_error, 0.0, atol=1e-9)
     np.testing.assert_allclose(back.initial_objects["cokecan_2"].pos, [1.17, -0.40, 0.902])
+
+
+def test_segments_mark_where_each_action_ends() -> None:
+    result = solve(REDCAN, seed=0)
+    assert result.ok, result.reason
+    marks = [(i, row, action) for i, s in enumerate(result.segments) for row, action in s.marks]
+    assert [action for _, _, action in marks] == [str(a) for a in result.plan or []]
+    pick, move, place = marks
+    # the transfer spans the end of the pick (can lifted, arm at the region configuration),
+    # the whole move, and the place's approach; the place ends with the last row
+    assert pick[0] == move[0] == 1 and 0 < pick[1] < move[1] < len(result.segments[1].path) - 1
+    transfer = result.segments[1].path
+    assert np.ptp(transfer[: pick[1] + 1, :3], axis=0).max() < 1e-9  # base still at counter A
+    np.testing.assert_allclose(transfer[move[1], :2], [-0.15, 0.30], atol=1e-6)  # at B
+    assert place[:2] == (2, len(result.segments[2].path) - 1)
+    assert result.to_dict()["segments"][1]["marks"] == [list(pick[1:]), list(move[1:])]
 
 
 def test_same_seed_same_paths() -> None:

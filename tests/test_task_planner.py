@@ -18,6 +18,7 @@ from tamp_mj.task import (
     validate_plan,
 )
 from tamp_mj.task.heuristics import INF, make_hff
+from tamp_mj.task.search import shorten
 
 DATA = Path(__file__).resolve().parent / "data" / "pddl"
 PAPER_DOMAIN = (DATA / "paper_domain.pddl").read_text()
@@ -212,3 +213,22 @@ def test_numpy_explorer_matches_the_python_one() -> None:
         expected = py(state)
         assert vec(state) == expected
         state = task.apply(state, expected[2][step % len(expected[2])])
+
+
+def test_negative_goal_on_a_static_fact_is_unsolvable() -> None:
+    result = solve(ROOMS, rooms_problem("(and (visited r2) (not (door r1 r2)))"))
+    assert result.status is PlanStatus.UNSOLVABLE
+    assert "(not-door r1 r2)" in result.reason
+
+
+def test_shorten_cuts_loops_and_useless_steps() -> None:
+    d = parse_domain(ROOMS)
+    p = parse_problem(rooms_problem("(visited r3)", "(door r1 r2) (door r2 r1) (door r2 r3)"
+                                    " (door r1 r3)"), d)
+    task = ground_task(d, p)
+    op = {str(a): i for i, a in enumerate(task.actions)}
+    detour = [op["(go r1 r2)"], op["(go r2 r1)"], op["(go r1 r2)"], op["(go r2 r3)"]]
+    assert [str(task.actions[o]) for o in shorten(task, detour)] == ["(go r1 r2)", "(go r2 r3)"]
+    # no loop, but the first step is useless once the direct door is used
+    assert shorten(task, [op["(go r1 r2)"], op["(go r2 r1)"], op["(go r1 r3)"]]) == [
+        op["(go r1 r3)"]]

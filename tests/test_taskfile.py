@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from lxml import etree
 
 from tamp_mj.errors import ConfigError
 from tamp_mj.geometry import Pose, yaw_to_quat
@@ -25,7 +26,11 @@ def _plan(tmp_path: Path) -> TaskPlan:
         initial_objects={"cokecan_2": can, "glass_1": Pose.identity()},
         segments=[
             Segment("transit", transit, action="(pick tiago redcan countera)"),
-            Segment("transfer", transfer, "cokecan_2", "arm_7_link", "(move tiago a b)"),
+            # the pick ends on row 1; two actions end together on the last row
+            Segment("transfer", transfer, "cokecan_2", "arm_7_link",
+                    "(pick tiago redcan countera) (move tiago a b) (stay tiago b)",
+                    marks=((1, "(pick tiago redcan countera)"), (4, "(move tiago a b)"),
+                           (4, "(stay tiago b)"))),
         ],
     )
 
@@ -42,7 +47,8 @@ def test_round_trip_is_exact(tmp_path: Path) -> None:
         assert np.allclose(back.initial_objects[name].quat, pose.quat, atol=1e-15)
     assert len(back.segments) == 2
     for a, b in zip(plan.segments, back.segments, strict=True):
-        assert (a.kind, a.object, a.link, a.action) == (b.kind, b.object, b.link, b.action)
+        assert (a.kind, a.object, a.link, a.action, a.marks) == (
+            b.kind, b.object, b.link, b.action, b.marks)
         assert np.array_equal(np.delete(a.path, 2, axis=1), np.delete(b.path, 2, axis=1))
         assert np.allclose(a.path[:, 2], b.path[:, 2], atol=1e-12, rtol=0)  # via quaternion
     # writing what was read gives the same numbers (the yaw quaternion to the last bit or so)
@@ -74,6 +80,21 @@ def test_rows_are_kautham_layout(tmp_path: Path) -> None:
     row = text.split("<Conf>")[1].split("</Conf>")[0].split()
     assert len(row) == 19
     assert float(row[2]) == 0.0 and float(row[3]) == 0.0 and float(row[4]) == 0.0  # z, qx, qy
+    # action ends are attributes of plain <Conf> rows: every block still holds only Confs
+    assert '<Conf ends="(pick tiago redcan countera)">' in text
+    assert '<Conf ends="(move tiago a b)&#10;(stay tiago b)">' in text
+    root = etree.fromstring(path.read_bytes())
+    for block in root.iter("Transit", "Transfer"):
+        assert {child.tag for child in block} == {"Conf"}
+        assert all(len((c.text or "").split()) == 19 for c in block)
+
+
+def test_file_without_marks_reads_as_unmarked_segments(tmp_path: Path) -> None:
+    path = tmp_path / "old.xml"
+    path.write_text(f'<Task name="s.xml"><Transit action="(a)"><Conf>{GOOD_ROW}</Conf>'
+                    f"<Conf>{GOOD_ROW}</Conf></Transit></Task>")
+    (segment,) = read_taskfile(path).segments
+    assert segment.marks == () and segment.action == "(a)"
 
 
 GOOD_ROW = "1 2 0 0 0 0 1 " + " ".join(["0.1"] * 12)
@@ -94,6 +115,7 @@ GOOD_ROW = "1 2 0 0 0 0 1 " + " ".join(["0.1"] * 12)
         (f"<Transit>\n<Conf>{GOOD_ROW.replace('0 0 0 1', '0.5 0 0 0.866', 1)}</Conf></Transit>",
          3, "rotation about z"),
         (f"<Transit><Conf>{GOOD_ROW}</Conf>\n</Transfer>", 3, "mismatch"),
+        (f"<Transit>\n<Conf ends=' '>{GOOD_ROW}</Conf></Transit>", 3, "names no action"),
     ],
 )
 def test_malformed_files_name_file_and_line(
@@ -122,3 +144,6 @@ def test_segment_validates_shape_and_transfer_fields() -> None:
         Segment("transit", np.zeros((2, 14)))
     with pytest.raises(ConfigError, match="needs an object"):
         Segment("transfer", np.zeros((2, 15)), object="can")
+    for marks in (((2, "(a)"),), ((1, "(a)"), (0, "(b)")), ((0, ""),), ((0, "(a)\n(b)"),)):
+        with pytest.raises(ConfigError, match="mark"):
+            Segment("transit", np.zeros((2, 15)), marks=marks)

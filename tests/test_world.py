@@ -153,6 +153,124 @@ def test_clearance_margin(world: World) -> None:
     assert world.is_valid(q)
     assert not World.load(KITCHEN_SCENE, clearance=0.03).is_valid(q)  # fingers near the can
     assert World.load(KITCHEN_SCENE, clearance=0.03).is_valid(_q([0.3, -0.3, 0.0], HOME_ARM))
+    with pytest.raises(ModelError):
+        world.set_clearance(-0.01)
+
+
+#: Arm stretched out over open floor (base facing -y): nothing within 5 cm of the robot.
+OPEN_FLOOR = [0.3, -0.3, -np.pi / 2]
+
+
+def _distance(world: World, geom1: str, geom2: str) -> float:
+    m, d = world.physics_model, mujoco.MjData(world.physics_model)
+    d.qpos[world.robot.qpos_adr] = world.config()
+    adr = int(m.jnt_qposadr[m.joint("glass_2_joint").id])
+    pose = world.object_pose("glass_2")
+    d.qpos[adr:adr + 7] = [*pose.pos, *pose.quat]
+    mujoco.mj_kinematics(m, d)
+    return mujoco.mj_geomDistance(m, d, m.geom(geom1).id, m.geom(geom2).id, 1.0, None)
+
+
+def test_clearance_holds_for_bodies_with_several_geoms(world: World) -> None:
+    """A glass (foot, stem, bowl) 1 cm from a finger: MuJoCo prunes multi-geom bodies with
+    bounding volumes whose margin is cached at compile time; the clearance must reach them."""
+    q = _q(OPEN_FLOOR, TOP_GRASP)
+    world.set_config(q)
+    m = world.physics_model
+    data = mujoco.MjData(m)
+    data.qpos[world.robot.qpos_adr] = q
+    mujoco.mj_kinematics(m, data)
+    x, y, z = data.geom_xpos[m.geom("gripper_left_finger_pad").id]  # the finger on the -x side
+    glass = Pose(np.array([x - 0.062, y, z - 0.191]), np.array([1.0, 0.0, 0.0, 0.0]))
+    world.set_object_pose("glass_2", glass)
+    assert _distance(world, "gripper_left_finger_pad", "glass_2_bowl") == pytest.approx(
+        0.01, abs=0.001)
+    assert world.is_valid(q)
+    with world.keeping(0.02):
+        assert world.clearance == 0.02
+        assert not world.is_valid(q)
+        assert ("glass_2_bowl", "gripper_left_finger_pad") in world.collisions(q)
+    assert world.clearance == 0.0 and world.is_valid(q)  # restored
+    world.set_clearance(0.005)
+    assert world.is_valid(q)
+    loaded = World.load(KITCHEN_SCENE, clearance=0.02)  # the same when given at load time
+    loaded.set_object_pose("glass_2", glass)
+    assert not loaded.is_valid(q)
+
+
+def _closest_surrounding(world: World, data: mujoco.MjData, q: np.ndarray,
+                         reach: float) -> float:
+    """Smallest distance (capped at ``reach``) between a robot geom and a geom it may collide
+    with outside the robot, every such pair measured (physics model, as authored)."""
+    m = world.physics_model
+    data.qpos[world.robot.qpos_adr] = q
+    mujoco.mj_kinematics(m, data)
+    root = m.body("base_link").id
+    collides = (m.geom_contype | m.geom_conaffinity) > 0
+    robot = (m.body_rootid[m.geom_bodyid] == root) & collides
+    others = np.flatnonzero(~robot & collides)
+    best = reach
+    for g in np.flatnonzero(robot):
+        pairs = others[((m.geom_contype[g] & m.geom_conaffinity[others])
+                        | (m.geom_contype[others] & m.geom_conaffinity[g])) > 0]
+        gap = np.linalg.norm(data.geom_xpos[pairs] - data.geom_xpos[g], axis=1)
+        near = pairs[(m.geom_rbound[pairs] == 0)  # planes
+                     | (gap - m.geom_rbound[pairs] - m.geom_rbound[g] < reach)]
+        for other in near:
+            best = min(best, mujoco.mj_geomDistance(m, data, int(g), int(other), reach, None))
+    return best
+
+
+def test_clearance_agrees_with_measured_distances() -> None:
+    """At clearance c, is_valid is: no contact (full scan) and every robot geom at least c
+    from everything it may collide with outside the robot (measured pair by pair)."""
+    clearance = 0.02
+    world = World.load(KITCHEN_SCENE, clearance=clearance)
+    rng = np.random.default_rng(11)
+    data = mujoco.MjData(world.physics_model)
+    mujoco.mj_resetDataKeyframe(world.physics_model, data, 0)
+    outcomes = []
+    for i in range(600):
+        q = rng.uniform(world.robot.lower, world.robot.upper)
+        base = COUNTER_A if i % 2 else COUNTER_B
+        q[0:3] = np.asarray(base) + rng.uniform([-0.3, -0.3, -0.5], [0.3, 0.3, 0.5])
+        if _physics_contacts(world, data, q):
+            continue
+        expected = _closest_surrounding(world, data, q, 2 * clearance) >= clearance
+        assert world.is_valid(q) == expected, (q, world.collisions(q))
+        outcomes.append(expected)
+    # both kinds: clear configurations, and ones closer than c to something but not touching
+    assert outcomes.count(True) >= 10 and outcomes.count(False) >= 5
+
+
+def test_carried_clearance_keeps_the_held_object_off_the_scene(world: World) -> None:
+    q = _q(COUNTER_A, TOP_GRASP)
+    world.set_config(q)
+    world.attach("cokecan_2")
+    assert world.is_valid(q)  # resting on the counter
+    lifted = q.copy()
+    lifted[3] += 0.03  # torso up: the can 3 cm above the worktop
+    with world.keeping(0.0, carried_clearance=0.01):
+        assert world.carried_clearance == 0.01
+        assert not world.is_valid(q)  # on its support: closer than 1 cm
+        assert ("cokecan_2_geom", "counter_a_top") in world.collisions(q)
+        assert world.is_valid(lifted)
+    with world.keeping(0.0, carried_clearance=0.05):
+        assert not world.is_valid(lifted)
+    assert world.is_valid(q)
+    # a resting glass 1.5 cm behind the lifted can (seen from the robot)
+    world.set_config(lifted)
+    held = world.object_pose("cokecan_2")
+    radius = float(world.physics_model.geom("cokecan_2_geom").size[0])
+    glass_y = held.pos[1] + radius + 0.046 + 0.015  # the glass bowl's radius is 4.6 cm
+    world.set_object_pose("glass_2", Pose(np.array([held.pos[0], glass_y, 0.902]),
+                                          np.array([1.0, 0.0, 0.0, 0.0])))
+    assert world.is_valid(lifted)
+    with world.keeping(0.0, carried_clearance=0.01):
+        assert world.is_valid(lifted)
+    with world.keeping(0.0, carried_clearance=0.02):
+        assert not world.is_valid(lifted)
+        assert any("glass_2" in " ".join(pair) for pair in world.collisions(lifted))
 
 
 def test_load_errors(tmp_path) -> None:

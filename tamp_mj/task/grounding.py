@@ -120,10 +120,10 @@ def ground(domain: Domain, problem: Problem,
                for _, t in s.schema.parameters}
     index: dict[tuple[str, tuple[int, ...]], dict[tuple[str, ...], list[tuple[str, ...]]]] = {}
     by_pred: dict[str, list[tuple[int, ...]]] = {}
-    triggers: dict[str, list[tuple[_Schema, int]]] = {}
-    for s in schemas:
+    triggers: dict[str, list[tuple[_Schema, int, int]]] = {}
+    for sid, s in enumerate(schemas):
         for i, lit in enumerate(s.pos):
-            triggers.setdefault(lit.predicate, []).append((s, i))
+            triggers.setdefault(lit.predicate, []).append((s, sid, i))
             for lit2, positions in s.plans[i]:
                 if (lit2.predicate, positions) not in index:
                     index[(lit2.predicate, positions)] = {}
@@ -171,13 +171,13 @@ def ground(domain: Domain, problem: Problem,
         for lit in s.neg_static:
             if inst(s, lit, args) in static_true:
                 return
-        a = s.schema
+        schema = s.schema
         op = GroundOp(
-            GroundAction(a.name, tuple(case[x] for x in args)),
+            GroundAction(schema.name, tuple(case[x] for x in args)),
             tuple(dict.fromkeys(inst(s, lit, args) for lit in s.pos)),
             tuple(dict.fromkeys(inst(s, lit, args) for lit in s.neg_fluent)),
-            tuple(dict.fromkeys(inst(s, lit, args) for lit in a.add)),
-            tuple(dict.fromkeys(inst(s, lit, args) for lit in a.delete)),
+            tuple(dict.fromkeys(inst(s, lit, args) for lit in schema.add)),
+            tuple(dict.fromkeys(inst(s, lit, args) for lit in schema.delete)),
         )
         ops.append(op)
         push(op.add)
@@ -212,9 +212,9 @@ def ground(domain: Domain, problem: Problem,
             emit(s, sid, binding)
             return
         lit, positions = plan[k]
-        key = tuple(binding[s.slot[a]] if a[0] == "?" else a  # type: ignore[misc]
+        key = tuple(binding[s.slot[a]] if a[0] == "?" else a
                     for a in (lit.args[p] for p in positions))
-        for cand in index[(lit.predicate, positions)].get(key, ()):
+        for cand in index[(lit.predicate, positions)].get(key, ()):  # type: ignore[arg-type]
             newly = bind(s, lit, cand, binding)
             if newly is None:
                 continue
@@ -222,7 +222,6 @@ def ground(domain: Domain, problem: Problem,
             for slot in newly:
                 binding[slot] = None
 
-    sid_of = {id(s): i for i, s in enumerate(schemas)}
     for sid, s in enumerate(schemas):
         if not s.pos:
             emit(s, sid, [None] * len(s.vars))
@@ -234,10 +233,10 @@ def ground(domain: Domain, problem: Problem,
         for positions in by_pred.get(pred, ()):
             index[(pred, positions)].setdefault(tuple(args[p] for p in positions), []).append(
                 args)
-        for s, i in triggers.get(pred, ()):
+        for s, sid, i in triggers.get(pred, ()):
             binding: list[str | None] = [None] * len(s.vars)
             if bind(s, s.pos[i], args, binding) is not None:
-                join(s, sid_of[id(s)], s.plans[i], 0, binding)
+                join(s, sid, s.plans[i], 0, binding)
         count += 1
         if deadline_check is not None and not count & 255:
             deadline_check()

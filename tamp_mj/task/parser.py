@@ -153,7 +153,7 @@ class _Reader:
             raise self.error(f"expected {what} in parentheses, got {e.text!r}", e)
         return e
 
-    def define(self, top: list[SList], kind: str, source_hint: Expr | None) -> tuple[str, SList]:
+    def define(self, top: list[SList], kind: str) -> tuple[str, SList]:
         if not top:
             raise PddlError(f"empty input; expected '(define ({kind} NAME) ...)'", path=self.path)
         d = top[0]
@@ -225,7 +225,7 @@ class _DomainReader(_Reader):
                 self.used_types.setdefault(n, at)
 
     def parse(self, text: str) -> Domain:
-        name, d = self.define(parse_sexprs(text, self.path), "domain", None)
+        name, d = self.define(parse_sexprs(text, self.path), "domain")
         reqs: frozenset[str] = frozenset()
         action_nodes: list[SList] = []
         for sec_e in d.items[2:]:
@@ -270,9 +270,8 @@ class _DomainReader(_Reader):
             act = self.action(sec)
             actions[act.name.lower()] = act
         inferred = self.check_types()
-        dom = Domain(name, reqs, self.types, self.constants, self.predicates, actions,
-                     self.path, inferred, self.warnings)
-        return dom
+        return Domain(name, reqs, self.types, self.constants, self.predicates, actions,
+                      self.path, inferred, self.warnings)
 
     def check_types(self) -> bool:
         unknown = [t for t in self.used_types if t not in self.types]
@@ -396,7 +395,7 @@ def parse_problem(source: str | Path, domain: Domain, *, path: str | Path | None
     """Parse a problem for ``domain``; objects may also be the domain's constants."""
     text, p = _read(source, path)
     r = _Reader(p)
-    name, d = r.define(parse_sexprs(text, p), "problem", None)
+    name, d = r.define(parse_sexprs(text, p), "problem")
     objects: dict[str, str] = dict(domain.constants)
     lower: dict[str, str] = {o.lower(): o for o in objects}
     domain_name = domain.name

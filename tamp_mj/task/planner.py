@@ -16,6 +16,7 @@ from tamp_mj.task.search import (
     TimeLimitReached,
     best_first,
     enforced_hill_climbing,
+    shorten,
 )
 from tamp_mj.task.task import Task, build_task
 
@@ -106,6 +107,7 @@ def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
     if ops is None:
         return PlanResult(PlanStatus.UNSOLVABLE, None,
                           "search space exhausted: no plan exists", stats)
+    ops = shorten(task, ops)
     return PlanResult(PlanStatus.SOLVED, [task.actions[o] for o in ops],
                       f"plan of {len(ops)} steps", stats)
 

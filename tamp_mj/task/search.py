@@ -161,3 +161,40 @@ def best_first(task: Task, evaluate: Callable[..., Evaluation], deadline: Deadli
             if o in preferred:
                 heapq.heappush(queues[1], node)
     return None
+
+
+def shorten(task: Task, plan: list[int]) -> list[int]:
+    """Post-process a plan: cut loops (a state visited twice), then greedy action elimination
+    (Nakhost & Müller 2010): drop a step together with the later steps that become
+    inapplicable whenever the goal is still reached.  EHC and weighted A* plans in e.g.
+    Blocksworld carry many such detours; the result is still a valid plan."""
+    delete, add, pre = task.delete, task.add, task.pre
+    states = [task.init]
+    for o in plan:
+        states.append((states[-1] - delete[o]) | add[o])
+    first: dict[State, int] = {}
+    steps: list[int] = []
+    for i, s in enumerate(states):
+        if s in first:  # back at an earlier state: forget the loop
+            del steps[first[s]:]
+            for t in [t for t, j in first.items() if j > first[s]]:
+                del first[t]
+        else:
+            first[s] = len(steps)
+        if i < len(plan):
+            steps.append(plan[i])
+    i = 0
+    prefix = task.init  # the state after steps[:i]
+    while i < len(steps):
+        s = prefix
+        kept: list[int] = []
+        for o in steps[i + 1:]:
+            if all(p in s for p in pre[o]):
+                s = (s - delete[o]) | add[o]
+                kept.append(o)
+        if task.goal <= s:
+            steps = steps[:i] + kept
+        else:
+            prefix = (prefix - delete[steps[i]]) | add[steps[i]]
+            i += 1
+    return steps

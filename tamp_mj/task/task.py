@@ -56,22 +56,21 @@ def build_task(g: Grounding, forbidden: Collection[tuple[str, ...]] = frozenset(
     negated: dict[Fact, Fact] = {}
     kept: list[tuple[GroundOp, tuple[Fact, ...]]] = []
     for op in ops:
-        neg = []
+        open_neg: list[Fact] = []
         for f in op.neg_pre:
             if f in always:
                 break
             if f in g.reached and f not in never:
-                neg.append(f)
+                open_neg.append(f)
         else:
-            kept.append((op, tuple(neg)))
+            kept.append((op, tuple(open_neg)))
     goal_neg = [f for f in g.goal_neg if f in g.reached and f not in never]
     for f in [f for _, neg in kept for f in neg] + goal_neg:
         negated.setdefault(f, ("not-" + f[0], *f[1:]))
 
     goal_facts = [f for f in g.goal_pos if f not in always]
-    if any(f in always for f in g.goal_neg):
-        goal_facts.append(("not-" + g.goal_neg[0][0],))  # impossible: never reachable
     goal_facts += [negated[f] for f in goal_neg]
+    impossible = [("not-" + f[0], *f[1:]) for f in g.goal_neg if f in always]
     relevant = set(goal_facts)
     for op, neg in kept:
         relevant.update(f for f in op.pre if f not in always)
@@ -94,19 +93,18 @@ def build_task(g: Grounding, forbidden: Collection[tuple[str, ...]] = frozenset(
     dels: list[tuple[int, ...]] = []
     actions: list[GroundAction] = []
     for op, neg in kept:
-        add = [f for f in op.add if f in relevant]
-        dele = [f for f in op.delete if f in relevant and f not in op.add]
+        add_facts = [f for f in op.add if f in relevant]
+        del_facts = [f for f in op.delete if f in relevant and f not in op.add]
         for f in op.add:
             if f in negated and f not in op.delete:
-                dele.append(negated[f])
+                del_facts.append(negated[f])
         for f in op.delete:
             if f in negated and f not in op.add:
-                add.append(negated[f])
-        pre = tuple(dict.fromkeys([intern(f) for f in op.pre if f not in always]
-                                  + [intern(negated[f]) for f in neg]))
-        pres.append(pre)
-        adds.append(tuple(intern(f) for f in add))
-        dels.append(tuple(intern(f) for f in dele))
+                add_facts.append(negated[f])
+        pres.append(tuple(dict.fromkeys([intern(f) for f in op.pre if f not in always]
+                                        + [intern(negated[f]) for f in neg])))
+        adds.append(tuple(intern(f) for f in add_facts))
+        dels.append(tuple(intern(f) for f in del_facts))
         actions.append(op.action)
     init_ids = {fid[f] for f in init if f in fid}
     init_ids |= {intern(nf) for f, nf in negated.items() if f not in init}
@@ -114,11 +112,11 @@ def build_task(g: Grounding, forbidden: Collection[tuple[str, ...]] = frozenset(
     # relaxed reachability on the interned task (now with the complement facts)
     n = len(facts)
     reach = [False] * n
-    for f in init_ids:
-        reach[f] = True
+    for i in init_ids:
+        reach[i] = True
     pre_of_all: list[list[int]] = [[] for _ in range(n)]
-    for o, pre in enumerate(pres):
-        for p in pre:
+    for o, op_pre in enumerate(pres):
+        for p in op_pre:
             pre_of_all[p].append(o)
     count = [len(p) for p in pres]
     frontier = [o for o in range(len(pres)) if not count[o]]
@@ -133,24 +131,23 @@ def build_task(g: Grounding, forbidden: Collection[tuple[str, ...]] = frozenset(
                     stack.append(a)
         frontier = []
         while stack:
-            f = stack.pop()
-            for o in pre_of_all[f]:
+            for o in pre_of_all[stack.pop()]:
                 count[o] -= 1
                 if not count[o]:
                     frontier.append(o)
-    unreachable = [facts[f] for f in (fid[x] for x in goal_facts) if not reach[f]]
+    unreachable = [f for f in goal_facts if not reach[fid[f]]] + impossible
 
     keep = [o for o in range(len(pres)) if usable[o]]
     task_actions = [actions[o] for o in keep]
     t_pre = [pres[o] for o in keep]
     t_add = [frozenset(adds[o]) for o in keep]
-    t_del = [frozenset(f for f in dels[o] if reach[f]) for o in keep]
+    t_del = [frozenset(i for i in dels[o] if reach[i]) for o in keep]
     pre_of: list[list[int]] = [[] for _ in range(n)]
     adders: list[list[int]] = [[] for _ in range(n)]
-    for i, (pre, add) in enumerate(zip(t_pre, t_add, strict=True)):
-        for p in pre:
+    for i, (op_pre, op_add) in enumerate(zip(t_pre, t_add, strict=True)):
+        for p in op_pre:
             pre_of[p].append(i)
-        for a in sorted(add):
+        for a in sorted(op_add):
             adders[a].append(i)
     return Task(facts, frozenset(init_ids), frozenset(fid[f] for f in goal_facts),
                 task_actions, t_pre, t_add, t_del, pre_of, adders,
