@@ -84,7 +84,7 @@ INITIAL = {
     "redcan_blocked": {"glass_2": (1.17, -0.57, WORKTOP_Z)},
 }
 GOALS: dict[str, dict[str, Goal]] = {
-    "redcan": {"cokecan_2": _relocated_goal(1.17, -0.40)},  # (-0.95, 0.27), yaw 180
+    "redcan": {"cokecan_2": _relocated_goal(1.17, -0.40)},  # (-0.95, 0.27), yaw 90
     "twocans": {"cokecan_2": _relocated_goal(1.17, -0.40),
                 "cokecan_1": _relocated_goal(1.30, -0.40)},  # (-0.95, 0.40)
     "redcan_blocked": {"cokecan_2": _relocated_goal(1.17, -0.40)},
@@ -92,7 +92,8 @@ GOALS: dict[str, dict[str, Goal]] = {
                                         box=(-1.00, -0.90, 0.25, 0.40))},
     "redcan_pose": {"cokecan_2": Goal((-0.95, 0.40, WORKTOP_Z), None)},
     "glass": {"glass_2": Goal((-0.95, 0.40, WORKTOP_Z), None)},
-    "greycan_detour": {"cokecan_1": _relocated_goal(1.10, 0.00, BASE_A_WEST)},  # (-0.95, 0.27)
+    # picked from the west side of counter A: (-0.95, 0.27), yaw 180
+    "greycan_detour": {"cokecan_1": _relocated_goal(1.10, 0.00, BASE_A_WEST)},
 }
 PLAN_LENGTH = {"twocans": 7, "greycan_detour": 4}
 CHOSEN = {
