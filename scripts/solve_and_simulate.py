@@ -16,16 +16,15 @@ or infeasible with the documented reason), else 1; 2 for bad input.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from tamp_mj.commands.solve import prepare_outdir
 from tamp_mj.errors import TampError
 from tamp_mj.instances import DEFAULT_INSTANCE, INSTANCES, Instance, get_instance
+from tamp_mj.pipeline import prepare_outdir, solve_and_simulate
 
 #: Video settings: small enough that the demo (solve, replay and encoding) takes well under
 #: two minutes on a laptop CPU; the replay is filmed in simulated time.
@@ -79,59 +78,31 @@ def resolve_target(target: str) -> Instance:
 
 def run_instance(inst: Instance, outdir: Path, *, seed: int, video: bool) -> Outcome:
     """Solve, write the plan files, simulate (filming when ``video``) and summarize."""
-    from tamp_mj.sim import simulate
-    from tamp_mj.tamp import solve
-    from tamp_mj.taskfile import write_taskfile
-
     t0 = time.perf_counter()
     print(f"== {inst.name}: {inst.description}")
-    result = solve(inst.config, seed=seed)
-    report: dict[str, object] = {"instance": inst.name, "config": str(inst.config.resolve()),
-                                 **result.to_dict()}
-    t = result.times
-    print(f"   planning (s): task {t.task_planning:.3f}, grasp selection/IK "
-          f"{t.grasp_selection:.3f}, motion {t.motion_planning:.3f}, simplification "
-          f"{t.simplification:.3f}, scene loading {t.validation:.3f}, total {t.total:.3f}")
-    plan_length = len(result.plan or [])
-    sim, pos_err, ang_err, executed = "-", None, None, False
-    if result.ok:
-        assert result.task_plan is not None
-        (outdir / "plan.txt").write_text(result.plan_text())
-        write_taskfile(result.task_plan, outdir / "taskfile.xml")
-        print("   plan:")
-        for action in result.actions:
-            print(f"     {action.action}  [{action.chosen}]")
-        execution = simulate(
-            result.task_plan, video=outdir / "video.mp4" if video else None,
-            keyframes=outdir / "keyframes.png" if video else None,
-            width=VIDEO_SIZE[0], height=VIDEO_SIZE[1], fps=VIDEO_FPS,
-        )
-        report["execution"] = execution.to_dict()
-        executed = execution.success
-        sim = "ok" if executed else "FAILED"
+    run = solve_and_simulate(
+        inst.config, outdir, seed=seed,
+        video=outdir / "video.mp4" if video else None,
+        keyframes=outdir / "keyframes.png" if video else None,
+        width=VIDEO_SIZE[0], height=VIDEO_SIZE[1], fps=VIDEO_FPS,
+        extra={"instance": inst.name}, indent="   ",
+    )
+    result, execution = run.result, run.execution
+    sim, pos_err, ang_err = "-", None, None
+    if execution is not None:
+        sim = "ok" if execution.success else "FAILED"
         moved = [o for o in execution.objects if o.moved]
         if moved:
             pos_err = max(o.position_error for o in moved)
             ang_err = math.degrees(max(o.orientation_error for o in moved))
-        for o in moved:
-            x, y, z = o.final.pos
-            print(f"   {o.name} ended at ({x:.3f}, {y:.3f}, {z:.3f}), "
-                  f"{o.position_error * 1000:.1f} mm / "
-                  f"{math.degrees(o.orientation_error):.1f} deg from the planned place pose")
-        print(f"   execution ({execution.sim_time:.1f} s simulated, {execution.wall_time:.1f} s "
-              "wall): " + ("ok" if executed else "FAILED: " + "; ".join(execution.reasons)))
-    else:
-        print(f"   {result.status.value}: {result.reason}")
-    (outdir / "report.json").write_text(json.dumps(report, indent=2) + "\n")
     if inst.feasible:
-        as_expected = executed
+        as_expected = run.ok and execution is not None
     else:
         as_expected = not result.ok and inst.failure is not None and inst.failure in result.reason
         print("   infeasible " + ("as documented" if as_expected
                                   else f"NOT as documented (expected: {inst.failure})"))
-    print(f"   wrote {outdir}/")
-    return Outcome(inst.name, plan_length, result.status.value, t.total, sim, pos_err, ang_err,
-                   as_expected, time.perf_counter() - t0)
+    return Outcome(inst.name, len(result.plan or []), result.status.value, result.times.total,
+                   sim, pos_err, ang_err, as_expected, time.perf_counter() - t0)
 
 
 def print_table(rows: list[Outcome]) -> None:

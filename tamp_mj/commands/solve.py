@@ -13,12 +13,9 @@ execution check fails, 2 for bad input.
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from tamp_mj.errors import OutputExistsError
-
-OUTPUT_FILES = ("plan.txt", "taskfile.xml", "report.json")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -38,53 +35,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write a PNG strip with one frame per action")
 
 
-def default_outdir(config: Path) -> Path:
-    return Path("out") / config.stem
-
-
-def prepare_outdir(outdir: Path, *, force: bool) -> None:
-    """Create OUTDIR; refuse an existing non-empty one unless ``force``."""
-    if outdir.exists() and not outdir.is_dir():
-        raise OutputExistsError(f"{outdir} exists and is not a folder")
-    if outdir.is_dir() and any(outdir.iterdir()) and not force:
-        raise OutputExistsError(
-            f"{outdir} already exists and is not empty; choose another -o or pass --force"
-        )
-    outdir.mkdir(parents=True, exist_ok=True)
-
-
 def run(args: argparse.Namespace) -> int:
-    from tamp_mj.tamp import solve
-    from tamp_mj.taskfile import write_taskfile
+    from tamp_mj.pipeline import prepare_outdir, solve_and_simulate
 
-    outdir = args.outdir or default_outdir(args.config)
+    outdir = args.outdir or Path("out") / args.config.stem
     prepare_outdir(outdir, force=args.force)
-    result = solve(args.config, seed=args.seed, planner=args.planner,
-                   time_limit=args.time_limit)
-    report = {"config": str(args.config.resolve()), **result.to_dict()}
-    print(f"status: {result.status.value}" + (f" ({result.reason})" if result.reason else ""))
-    t = result.times
-    print(f"times (s): task planning {t.task_planning:.3f}, grasp selection/IK "
-          f"{t.grasp_selection:.3f}, motion planning {t.motion_planning:.3f}, simplification "
-          f"{t.simplification:.3f}, validation {t.validation:.3f}, total {t.total:.3f}")
-    code = 0
-    if result.ok:
-        assert result.task_plan is not None
-        (outdir / "plan.txt").write_text(result.plan_text())
-        write_taskfile(result.task_plan, outdir / "taskfile.xml")
-        print("plan:")
-        for action in result.actions:
-            print(f"  {action.action}  [{action.chosen}]")
-        if args.simulate or args.video or args.keyframes:
-            from tamp_mj.sim import simulate
-
-            execution = simulate(result.task_plan, video=args.video, keyframes=args.keyframes)
-            report["execution"] = execution.to_dict()
-            print("execution: " + ("ok" if execution.success
-                                   else "FAILED: " + "; ".join(execution.reasons)))
-            code = 0 if execution.success else 1
-    else:
-        code = 1
-    (outdir / "report.json").write_text(json.dumps(report, indent=2) + "\n")
-    print(f"wrote {outdir}/")
-    return code
+    for output in (args.video, args.keyframes):
+        if output is not None and output.exists() and not args.force:
+            raise OutputExistsError(f"{output} already exists; pass --force to overwrite it")
+    run_ = solve_and_simulate(
+        args.config, outdir, seed=args.seed, planner=args.planner, time_limit=args.time_limit,
+        simulate=args.simulate, video=args.video, keyframes=args.keyframes,
+    )
+    return 0 if run_.ok else 1
