@@ -129,6 +129,25 @@ def test_hff_counts_a_shared_achiever_once() -> None:
     assert evaluate(dead)[0] == INF
 
 
+# a and b are both helpful (they add c's layer-1 preconditions p and q), but a deletes r,
+# a layer-0 subgoal of the relaxed plan: FF tries b first although a comes first in the task
+ORDER = """(define (domain order)
+  (:predicates (s) (r) (p) (q) (g))
+  (:action a :parameters () :precondition (s) :effect (and (p) (not (r))))
+  (:action b :parameters () :precondition (s) :effect (q))
+  (:action c :parameters () :precondition (and (r) (p) (q)) :effect (g)))"""
+ORDER_PROBLEM = "(define (problem o) (:domain order) (:init (s) (r)) (:goal (g)))"
+
+
+def test_helpful_actions_deleting_fewer_subgoals_come_first() -> None:
+    d = parse_domain(ORDER)
+    task = ground_task(d, parse_problem(ORDER_PROBLEM, d))
+    h, helpful, applicable = make_hff(task)(task.init)
+    assert h == 3
+    assert [str(task.actions[o]) for o in applicable] == ["(a)", "(b)"]
+    assert [str(task.actions[o]) for o in helpful] == ["(b)", "(a)"]
+
+
 def test_ehc_dead_end_falls_back_to_best_first() -> None:
     result = solve(TRAP, TRAP_PROBLEM)
     assert result.status is PlanStatus.SOLVED

@@ -1,16 +1,16 @@
 """h_FF (Hoffmann & Nebel 2001) with helpful actions, by counter-based relaxed exploration.
 
 One evaluation builds the relaxed planning graph layer by layer: every operator keeps a
-count of its unreached preconditions and fires when it drops to zero, so each
-(fact, operator) pair is touched once and nothing is re-grounded.  The relaxed plan is
-extracted as FF does (top layer down, easiest achiever first, add effects marked true at
-i and i-1), and the helpful actions are the operators applicable in the state that add a
-layer-1 subgoal.  The applicable operators come out of the first layer for free and drive
-successor generation.  Added-goal deletion (FF's EHC pruning, sec. 4.3) is optional per
-call.
+count of its unreached preconditions and fires when it drops to zero, so each (fact,
+operator) pair is touched once and nothing is re-grounded. The relaxed plan is extracted as
+FF does (top layer down, easiest achiever first, add effects marked true at i and i-1), and
+the helpful actions are the operators applicable in the state that add a layer-1 subgoal,
+ordered as FF orders them (fewest deleted subgoals first). The applicable operators come out
+of the first layer for free and drive successor generation. Added-goal deletion (FF's EHC
+pruning, sec. 4.3) is optional per call.
 
 Large tasks (many precondition entries) explore with NumPy, one vectorised step per layer;
-NumPy is imported only then, so small tasks and ``import tamp_mj.task`` stay light.  Both
+NumPy is imported only then, so small tasks and ``import tamp_mj.task`` stay light. Both
 explorers produce the same layers, hence the same h.
 """
 
@@ -44,7 +44,6 @@ def make_hff(task: Task, use_numpy: bool | None = None,
     delete = task.delete
     pre = task.pre
     add = [tuple(sorted(a)) for a in task.add]
-    add_sets = task.add
     goals = tuple(sorted(goal_set))
 
     def evaluate(state: frozenset[int], achieved: frozenset[int] | None = None) -> Evaluation:
@@ -61,15 +60,18 @@ def make_hff(task: Task, use_numpy: bool | None = None,
         level, opl, top, applicable = explored
         # FF's relaxed plan extraction, top layer down: each open subgoal at layer i gets the
         # easiest achiever of layer i-1 (least sum of precondition levels); its add effects
-        # count as true at i and i-1, its preconditions become subgoals at their own layers
+        # count as true at i and i-1 (the paper's rule; FF's code only marks i, which gave
+        # longer plateaus in Depots and FreeCell), its preconditions become subgoals at
+        # their own layers
         stride = top + 1
         goals_at: list[list[int]] = [[] for _ in range(stride)]
-        marked: set[int] = set()
+        subgoals: set[int] = set()  # every (sub)goal, layer 0 included, as FF's is_goal
         for g in goals:
-            lg = level[g]
-            if lg > 0 and g not in marked:
-                marked.add(g)
-                goals_at[lg].append(g)
+            if g not in subgoals:
+                subgoals.add(g)
+                lg = level[g]
+                if lg:
+                    goals_at[lg].append(g)
         true_at: set[int] = set()
         h = 0
         for i in range(top, 0, -1):
@@ -93,15 +95,28 @@ def make_hff(task: Task, use_numpy: bool | None = None,
                 if achieved and not achieved.isdisjoint(delete[best]):
                     return INF, [], applicable
                 for p in pre[best]:
-                    lp = level[p]
-                    if lp and p not in marked and p * stride + below not in true_at:
-                        marked.add(p)
-                        goals_at[lp].append(p)
+                    if p not in subgoals and p * stride + below not in true_at:
+                        subgoals.add(p)
+                        lp = level[p]
+                        if lp:
+                            goals_at[lp].append(p)
                 for a in add[best]:
                     true_at.add(a * stride + i)
                     true_at.add(a * stride + below)
-        layer1 = set(goals_at[1])
-        helpful = [o for o in applicable if not layer1.isdisjoint(add_sets[o])]
+        # helpful actions in FF's order (relax.c, collect_H_info): the layer-0 achievers of
+        # layer-1 subgoals, those deleting fewer (sub)goals of the relaxed plan first, ties
+        # to the later collected.  EHC commits to the first better state in this order, so
+        # it decides plan quality: in op-index order EHC took 134 steps and 25k evaluations
+        # on Zenotravel-20 (FF: 90 steps; this order: 90 steps, 511 evaluations)
+        seen: set[int] = set()
+        collected: list[int] = []
+        for g in goals_at[1]:
+            for o in adders[g]:
+                if opl[o] == -1 and o not in seen:
+                    seen.add(o)
+                    collected.append(o)
+        collected.reverse()
+        helpful = sorted(collected, key=lambda o: len(subgoals.intersection(delete[o])))
         return h, helpful, applicable
 
     return evaluate

@@ -90,12 +90,17 @@ def enforced_hill_climbing(task: Task, evaluate: Callable[..., Evaluation],
                     continue
                 parent[nxt] = (cur, o)
                 stats.generated += 1
-                hit = cache.get(nxt)
+                # the goals this step newly achieves (FF's added-goal deletion); the
+                # verdict depends on them, so only evaluations without any are cached
+                achieved = (goal & add[o]) - cur
+                hit = None if achieved else cache.get(nxt)
                 if hit is None:
                     deadline.check()
-                    hn, hh, _ = evaluate(nxt, goal & add[o])
+                    hn, hh, _ = evaluate(nxt, achieved)
                     stats.evaluated += 1
-                    hit = cache[nxt] = (hn, hh)
+                    hit = (hn, hh)
+                    if not achieved:
+                        cache[nxt] = hit
                 hn, hh = hit
                 if hn < h:
                     better, h, helpful = nxt, hn, hh
