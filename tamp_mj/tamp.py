@@ -27,7 +27,13 @@ held), found by IK followed in small steps; the rest of the motion, and every co
 base motion, is planned with the largest of ``CLEARANCES`` that its ends allow, the carried
 object included (``World.keeping(c, c)``: the carried object gets no resting exemption
 there), so that the path survives tracking errors when executed under dynamics. Only what
-must touch (the last centimetres of a grasp or a place) is planned at contact distance.
+must touch (the last centimetres of a grasp or a place) is planned at contact distance. The
+object grasped or released at the end of a straight move is next to it by design: for the
+clearance of the rest of the motion it counts, when no clearance can be kept from it as it
+is, as pushed on along the straight move by the clearance kept, and the path is then checked
+not to touch it where it is. A carried object
+is never moved by a plain motion at contact distance (it could slide along its support):
+a candidate without a straight move next to it while carrying is rejected.
 
 Every action that moves the robot marks the row where it ends in its segment
 (``Segment.marks``): the keyframe strip has one panel per action.
@@ -53,7 +59,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterator
-from contextlib import nullcontext
+from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -297,6 +303,15 @@ class _Held:
     base_yaw: float  # of the robot when it grasped
 
 
+@dataclass(frozen=True, slots=True)
+class _Aside:
+    """A resting object that a motion's end is next to by design, and the way it is pushed
+    for the motion's clearance queries (a unit vector: away from the other end)."""
+
+    obj: str
+    direction: np.ndarray
+
+
 class _Client:
     """Grounds task plans in one world; owns the world's state while solving."""
 
@@ -369,21 +384,43 @@ class _Client:
             return all(self.world.is_valid(q) for q in configs)
 
     def motion(self, cset: ControlSet, start: np.ndarray, goal: np.ndarray, purpose: str,
-               report: ActionReport, *, share: float = 1.0) -> MotionResult:
+               report: ActionReport, *, share: float = 1.0,
+               aside: _Aside | None = None, fallback: bool = True) -> MotionResult:
         """Plan with the largest clearance both ends allow, carried object included (paths
         that keep away from the scene survive tracking errors); at the world's own
-        clearance (contact distance) when none does or that fails. ``share`` of the time
-        limit is given to the query at contact distance."""
-        from tamp_mj.motion import plan_motion
+        clearance (contact distance) when none does or that fails, unless not ``fallback``.
+        ``share`` of the time limit is given to the query at contact distance. ``aside``: a
+        resting object one end is next to by design (just released, or about to be
+        grasped); when no clearance is kept from it as it is, the clearance queries take it
+        as pushed away from that end by the clearance kept, and the path must still not
+        touch it where it is (checked at contact distance)."""
+        from tamp_mj.motion import MotionResult, MotionStatus, path_collision, plan_motion
 
-        kept = next((c for c in self.clearances if self.is_clear(c, start, goal)), None)
-        for clearance in ([kept] if kept is not None else []) + [None]:
+        def clear(c: float, pushed: _Aside | None) -> bool:
+            with self.set_aside(pushed, c):
+                return self.is_clear(c, start, goal)
+
+        levels: list[tuple[float, _Aside | None]] = [(c, None) for c in self.clearances]
+        levels += [(c, aside) for c in self.clearances] if aside is not None else []
+        kept, pushed = next(((c, a) for c, a in levels if clear(c, a)), (None, None))
+        if kept is None and not fallback:
+            return MotionResult(MotionStatus.NO_SOLUTION, None, 0.0, 0.0, 0,
+                                "no clearance at its ends")
+        for clearance in ([kept] if kept is not None else []) + ([None] if fallback else []):
             # with clearance it is only worth a short try: contact distance is the fallback
             limit = self.time_limit * (share if clearance is None else CLEARANCE_TIME_SHARE)
-            with (nullcontext() if clearance is None
-                  else self.world.keeping(clearance, clearance)):
+            with ExitStack() as stack:
+                if clearance is not None:
+                    stack.enter_context(self.world.keeping(clearance, clearance))
+                    stack.enter_context(self.set_aside(pushed, clearance))
                 result = plan_motion(self.world, cset, start, goal, planner=self.planner,
                                      time_limit=limit, seed=self.next_seed())
+            if result.path is not None and clearance is not None and pushed is not None:
+                checks, why = path_collision(self.world, result.path)
+                result.checks += checks
+                if why:
+                    result.status, result.path = MotionStatus.NO_SOLUTION, None
+                    result.message = f"near {pushed.obj}: {why}"
             self.times.motion_planning += result.plan_time
             self.times.simplification += result.simplify_time
             report.motions.append(MotionReport(
@@ -396,26 +433,58 @@ class _Client:
                 break
         return result
 
+    @contextmanager
+    def set_aside(self, aside: _Aside | None, distance: float) -> Iterator[None]:
+        """The resting object of ``aside`` pushed ``distance`` along its direction for the
+        block (None: nothing changes)."""
+        if aside is None:
+            yield
+            return
+        pose = self.world.object_pose(aside.obj)
+        self.world.set_object_pose(aside.obj,
+                                   Pose(pose.pos + distance * aside.direction, pose.quat))
+        try:
+            yield
+        finally:
+            self.world.set_object_pose(aside.obj, pose)
+
     def reach(self, cset: ControlSet, q_far: np.ndarray, q_near: np.ndarray,
               offsets: tuple[Offset, ...], purpose: str, report: ActionReport,
-              *, outward: bool, strict: bool = False) -> tuple[np.ndarray | None, str]:
+              *, outward: bool, strict: bool = False, obj: str | None = None
+              ) -> tuple[np.ndarray | None, str]:
         """Path between a region configuration (``q_far``) and a grasp or place one
         (``q_near``), or None and why. It passes through a configuration where the tool is
         at an offset of its pose at ``q_near`` (the first of ``offsets`` that ends clear of the
         scene, else the first that exists), so the stretch next to ``q_near`` is a short
         straight move of the tool and the rest can keep clear of the scene; without such a
-        configuration (no IK solution, no path) it is one plain motion. ``strict`` asks for
-        an offset configuration clear of the scene and two paths through it, or nothing."""
-        q_mid, clear = None, False
+        configuration (no IK solution, no path) it is one plain motion, unless an object is
+        carried (at contact distance it could slide along its support: the candidate is
+        rejected). ``strict`` asks for an offset configuration clear of the scene and two
+        paths through it, the long one keeping clearance, or nothing. ``obj``, the object
+        grasped or placed at ``q_near``, is, while it rests there and only where needed,
+        pushed on along the short leg by the clearance kept in the clearance queries of the
+        long leg (see :meth:`motion`): the offset configuration is next to it by design (a
+        back-off cut short ends just above a released can), and counting it as it is would
+        plan the whole leg at contact distance."""
+        resting = obj if obj is not None and obj not in self.world.attached else None
+        carrying = bool(self.world.attached)
+        q_mid, clear, aside = None, False, None
         for offset in offsets:
             q = self.offset_config(cset, q_near, offset)
-            if q is not None and self.clearances and self.is_clear(self.clearances[-1], q):
-                q_mid, clear = q, True
-                break
+            if q is not None and self.clearances:
+                aside = self.aside(resting, q_near, q)
+                clear = self.is_clear(self.clearances[-1], q)
+                if not clear and aside is not None:
+                    with self.set_aside(aside, self.clearances[-1]):
+                        clear = self.is_clear(self.clearances[-1], q)
+                if clear:
+                    q_mid = q
+                    break
             q_mid = q if q_mid is None else q_mid
         if strict and self.clearances and not clear:
             return None, NO_STRAIGHT_APPROACH
         if q_mid is not None:
+            aside = self.aside(resting, q_near, q_mid)
             legs = ([(q_near, q_mid, f"{purpose}-first"), (q_mid, q_far, purpose)] if outward
                     else [(q_far, q_mid, purpose), (q_mid, q_near, f"{purpose}-final")])
             paths: list[np.ndarray] = []
@@ -423,17 +492,28 @@ class _Client:
                 # the short leg is meant to be straight: no long search when it is not
                 near = label != purpose
                 result = self.motion(cset, a, b, label, report,
-                                     share=CLEARANCE_TIME_SHARE if near else 1.0)
-                if result.path is None:
-                    break
+                                     share=CLEARANCE_TIME_SHARE if near else 1.0,
+                                     aside=None if near else aside,
+                                     fallback=near or not strict)
+                if result.path is None or (near and carrying and result.planner != "direct"):
+                    break  # a carried object only leaves or nears its support straight
                 paths.append(result.path)
             else:
                 return np.vstack([paths[0], paths[1][1:]]), ""
-        if strict:
+        if strict or carrying:
             return None, NO_STRAIGHT_APPROACH
         a, b = (q_near, q_far) if outward else (q_far, q_near)
         result = self.motion(cset, a, b, purpose, report)
         return result.path, "" if result.ok else f"no {purpose} path: {result.status.value}"
+
+    def aside(self, obj: str | None, q_near: np.ndarray, q_mid: np.ndarray) -> _Aside | None:
+        """``obj`` (resting next to the tool at ``q_near``) seen from ``q_mid``: pushed on
+        the way the tool went from ``q_mid`` to ``q_near``."""
+        if obj is None:
+            return None
+        way = self.world.tool_pose(q_near).pos - self.world.tool_pose(q_mid).pos
+        norm = float(np.linalg.norm(way))
+        return _Aside(obj, way / norm) if norm > 1e-9 else None
 
     def offset_config(self, cset: ControlSet, q: np.ndarray, offset: Offset
                       ) -> np.ndarray | None:
@@ -576,8 +656,9 @@ class _Client:
         """Try the collision-free candidates in order with ``attempt(entry, q, strict)``.
 
         A candidate computed by the client (IK) must first also have a straight approach
-        (``strict``): those without one are tried again, without it, only when no other
-        candidate works. A candidate given in the configuration is tried once, as given.
+        and a path keeping clearance beyond it (``strict``): those without are tried again,
+        without it, only when no other candidate works. A candidate given in the
+        configuration is tried once, as given.
         """
         deferred: list[tuple[CandidateReport, np.ndarray]] = []
         for entry, q in self.first_feasible(candidates, report):
@@ -621,7 +702,7 @@ class _Client:
                 return grasped[0]
 
             return self.visit(cset, q_region, q_grasp, entry, report, pieces, strict,
-                              approach=(back_off,), retreat=(lift, back_off), held=None,
+                              obj=obj, approach=(back_off,), retreat=(lift, back_off), held=None,
                               change=grasp, undo=lambda: self.detach(obj, q_grasp))
 
         if self.choose(self.pick_candidates(spec, cset, obj, q_region), report, attempt):
@@ -646,7 +727,8 @@ class _Client:
                 self.detach(obj, q_place)
 
             return self.visit(cset, q_region, q_place, entry, report, pieces, strict,
-                              approach=(lift, back_off), retreat=(back_off, lift), held=carried,
+                              obj=obj, approach=(lift, back_off), retreat=(back_off, lift),
+                              held=carried,
                               change=release, undo=lambda: self.attach(obj, carried.link, q_place))
 
         if self.choose(self.place_candidates(spec, cset, held, q_region), report, attempt):
@@ -656,20 +738,21 @@ class _Client:
 
     def visit(self, cset: ControlSet, q_region: np.ndarray, q_near: np.ndarray,
               entry: CandidateReport, report: ActionReport, pieces: list[_Piece], strict: bool,
-              *, approach: tuple[Offset, ...], retreat: tuple[Offset, ...], held: _Held | None,
-              change: Callable[[], _Held | None], undo: Callable[[], object]) -> bool:
-        """Region configuration -> grasp or place configuration ``q_near`` -> region
-        configuration, holding ``held`` on the way in and what ``change()`` (attach or
-        detach at ``q_near``) returns on the way out. Adds both paths and returns True, or
+              *, obj: str, approach: tuple[Offset, ...], retreat: tuple[Offset, ...],
+              held: _Held | None, change: Callable[[], _Held | None],
+              undo: Callable[[], object]) -> bool:
+        """Region configuration -> grasp or place configuration ``q_near`` of ``obj`` ->
+        region configuration, holding ``held`` on the way in and what ``change()`` (attach
+        or detach at ``q_near``) returns on the way out. Adds both paths and returns True, or
         reverts the change (``undo()``), records why in ``entry`` and returns False."""
         path_in, why = self.reach(cset, q_region, q_near, approach, "approach", report,
-                                  outward=False, strict=strict)
+                                  outward=False, strict=strict, obj=obj)
         if path_in is None:
             entry.outcome = why
             return False
         held_out = change()
         path_out, why = self.reach(cset, q_region, q_near, retreat, "retreat", report,
-                                   outward=True, strict=strict)
+                                   outward=True, strict=strict, obj=obj)
         if path_out is None:
             undo()
             entry.outcome = why

@@ -243,6 +243,63 @@ def test_yaw_goal_at_exactly_pi_is_inside_the_space() -> None:
     assert_good_path(world, result, start, goal, 0.05)
 
 
+POST = np.array([np.cos(0.025), np.sin(0.025)])  # a thin post the 1 m boom's tip can sweep
+POST_RADIUS = 0.004
+
+
+class BoomWorld(DiscWorld):
+    """A base with a 1 m boom along its heading and a thin post 1 m from the origin, hit by
+    the boom's tip only between rows 0.05 rad apart (the tip moves 5 cm per row)."""
+
+    def __init__(self) -> None:
+        super().__init__(boxes=())
+
+    @staticmethod
+    def tip(q: np.ndarray) -> np.ndarray:
+        return np.array([q[0] + np.cos(q[2]), q[1] + np.sin(q[2]), 0.0])
+
+    def _hits(self, q: np.ndarray) -> bool:
+        return bool(np.linalg.norm(self.tip(q)[:2] - POST) < POST_RADIUS)
+
+
+def boom_points(world: BoomWorld):
+    return lambda q: np.array([[q[0], q[1], 0.0], world.tip(q)])
+
+
+def test_sweep_between_rows_catches_the_tip_cutting_through_a_post(monkeypatch) -> None:
+    from tamp_mj.motion import path_collision, sweep
+
+    world = BoomWorld()
+    start, goal = config(yaw=0.0), config(yaw=0.2)
+    # rows only: every row is valid, but the tip crosses the post between rows 0 and 1
+    rows_only = plan_motion(world, BASE, start, goal, sweep_step=None)
+    assert rows_only.planner == "direct" and all(world.is_valid(q) for q in rows_only.path)
+    assert path_collision(world, rows_only.path, points=boom_points(world))[1]
+    monkeypatch.setattr(sweep, "robot_points", boom_points)
+    result = plan_motion(world, BASE, start, goal, seed=2)
+    assert_good_path(world, result, start, goal, 0.05)
+    assert result.planner != "direct"  # the straight turn was refused: the base steps aside
+    for a, b in zip(result.path[:-1], result.path[1:], strict=True):
+        for t in np.linspace(0.0, 1.0, 41):  # the tip moves at most ~1.3 mm per sample
+            assert world.is_valid(a + t * (b - a))
+
+
+def test_sweep_checks_are_dense_enough_for_any_tracked_point(kitchen) -> None:
+    from tamp_mj.motion import sweep
+
+    points = sweep.robot_points(kitchen.world)
+    assert points is not None
+    a = kitchen.top
+    b = a.copy()
+    b[3:11] += 0.05  # one row of max_step in every arm joint: centimetres at the tool
+    pa, pb = points(a), points(b)
+    assert pa.shape == pb.shape and pa.shape[0] >= len(kitchen.world.robot.links)
+    mids = sweep.between(a, b, pa, pb, sweep.SWEEP_STEP)
+    chain = [pa, *(points(q) for q in mids), pb]
+    steps = np.max(np.linalg.norm(np.diff(np.array(chain), axis=0), axis=2), axis=1)
+    assert len(mids) >= 10 and max(steps) <= 1.05 * sweep.SWEEP_STEP
+
+
 # ----------------------------------------------------------------------------- kitchen
 
 TOP_GRASP_ARM = (0.315, 1.3744, 0.9045, -0.3691, 1.1742, 1.3614, -1.1027, 0.0)  # §6.1

@@ -206,6 +206,55 @@ def test_infeasible_task_reports_failure(tmp_path: Path) -> None:
     json.dumps(result.to_dict())  # the report serializes
 
 
+# ---- straight moves next to grasps and places -------------------------------------------
+
+#: A wide patch of counter B next to the hob, the can turned as the robot turns: at some
+#: samples the top grasp backs off only 5 cm after the release (the arm's reach), which
+#: leaves the fingers just above the can.
+WIDE_REGION = (f'<Place robot="Tiago" object="redcan" region="counterB"><Obj>cokecan_2</Obj>'
+               f"<Cont>{CONTROLS / 'tiago_torso_arm_gripper.cntr'}</Cont>"
+               f"<Regioncontrols>{HOME}</Regioncontrols>"
+               f"<Poseregion>-1.05 -0.85 0.20 0.40 0.902 0 0 0.7071068 0.7071068</Poseregion>"
+               f"</Place>")
+
+
+@pytest.mark.parametrize("seed", [1, 3])
+def test_retreat_from_a_released_can_keeps_clear_of_the_scene(tmp_path: Path,
+                                                                seed: int) -> None:
+    from tamp_mj.world import World
+
+    result = solve(kitchen_config(tmp_path, place_b=WIDE_REGION), seed=seed)
+    assert result.ok, result.reason
+    place = result.actions[2]
+    retreats = [m for m in place.motions if m.purpose == "retreat"]
+    # the long leg was not planned at contact distance because the short one ended next
+    # to the can: the can counts as pushed on along the short leg for its clearance
+    assert retreats and retreats[-1].status == "exact" and retreats[-1].clearance > 0
+    # and the returned path still never touches the can where it really is
+    world = World.load(ASSETS_DIR / "tiago_kitchen" / "scene.xml")
+    for name, pose in result.final_objects.items():
+        world.set_object_pose(name, pose)
+    path = result.segments[-1].path
+    assert all(world.is_valid(q) for q in path)
+    assert "cokecan_2" not in str(world.collisions(path[1]))
+
+
+def test_carried_object_is_never_moved_by_a_plain_motion(tmp_path: Path,
+                                                         monkeypatch) -> None:
+    from tamp_mj import tamp
+
+    # no straight move exists next to any grasp: the approach (empty hand) may still be one
+    # plain motion, the retreat carrying the can may not (it could slide along the counter)
+    monkeypatch.setattr(tamp._Client, "offset_config", lambda self, cset, q, offset: None)
+    result = solve(kitchen_config(tmp_path), seed=0)
+    assert result.status is TampStatus.GEOMETRY_FAILED
+    pick = result.rounds[0].actions[0]
+    assert result.rounds[0].failed_action == "(pick Tiago redcan counterA)"
+    assert [c.outcome for c in pick.candidates] == [tamp.NO_STRAIGHT_APPROACH]
+    purposes = [m.purpose for m in pick.motions]
+    assert "approach" in purposes and not any(p.startswith("retreat") for p in purposes)
+
+
 # ---- the CLI ----------------------------------------------------------------------------
 
 

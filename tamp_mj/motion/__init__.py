@@ -14,10 +14,13 @@ made while the object is attached.
 Pipeline of :func:`plan_motion`: start/goal checks (colliding geoms named) -> direct
 segment (when valid, returned without a planner run; ``planner == "direct"``) -> OMPL
 (first exact solution; approximate ones are failures) -> shortcutting (seeded, bounded by
-validity checks) -> interpolation to ``max_step`` -> dense re-validation of every row. OMPL
-checks edges at its own sample points, so a row can still fail: the query then reruns with a
-derived seed (at most three runs, all within ``time_limit``); a path that fails is never
-returned.
+validity checks) -> interpolation to ``max_step`` -> dense re-validation of every row and of
+configurations between rows, so that no robot point (link origins, tool site, carried object)
+moves more than ``sweep_step`` between checks (:mod:`tamp_mj.motion.sweep`; a joint step
+alone moves the fingertips by centimetres). OMPL checks edges at its own sample points, so
+the re-validation can still fail: a direct segment then goes to the planner, a planned path
+reruns the query with a derived seed (at most three runs, all within ``time_limit``); a path
+that fails is never returned.
 
 Determinism: each OMPL run reseeds OMPL from the seed (see
 :mod:`tamp_mj.motion.ompl_backend`) and shortcutting draws from
@@ -39,6 +42,7 @@ import numpy as np
 
 from tamp_mj.errors import UnknownNameError
 from tamp_mj.motion import path as paths
+from tamp_mj.motion import sweep
 
 if TYPE_CHECKING:
     from tamp_mj.controls import ControlSet
@@ -62,7 +66,8 @@ PLANNERS: tuple[str, ...] = (
 )
 # Kautham's planner names (``omplRRTConnect`` ...) accepted as aliases.
 KAUTHAM_ALIASES: dict[str, str] = {f"ompl{name}": name for name in PLANNERS}
-# Shortcutting budget in validity checks (~10 us each in the kitchen: about 15 ms).
+# Shortcutting budget in validity checks (~10 us each in the kitchen: about 15 ms; sweep checks
+# of accepted shortcuts count too, so paths come out a little longer than with rows only).
 SIMPLIFY_CHECKS = 1500
 # OMPL's edge-check step as a multiple of max_step. 2 saves ~15 % of the planner's checks on
 # the kitchen queries and no query needed a rerun in 80 (3 and 4 made 5-25 % fail 3 runs).
@@ -194,6 +199,33 @@ def _describe_invalid(world: World, q: np.ndarray) -> str:
     return "in collision: " + ", ".join(f"{a}/{b}" for a, b in pairs)
 
 
+def path_collision(world: World, rows: np.ndarray, *, sweep_step: float | None = sweep.SWEEP_STEP,
+                   points: sweep.Points | None = None) -> tuple[int, str]:
+    """(validity checks made, why the path collides or ""): every row of ``rows`` (full
+    configurations) and, with ``sweep_step``, configurations between rows so that no robot
+    point moves more than ``sweep_step`` between checks. ``points``: the tracked points
+    (default: :func:`sweep.robot_points` of ``world`` as it is now, attached objects too)."""
+    if sweep_step is not None and points is None:
+        points = sweep.robot_points(world)
+    checks = 0
+    before = None
+    for i, q in enumerate(rows):
+        checks += 1
+        if not world.is_valid(q):
+            return checks, f"row {i} failed dense re-validation: {_describe_invalid(world, q)}"
+        if points is None or sweep_step is None:
+            continue
+        now = points(q)
+        if before is not None:
+            for q_mid in sweep.between(rows[i - 1], q, before, now, sweep_step):
+                checks += 1
+                if not world.is_valid(q_mid):
+                    return checks, (f"sweep from row {i - 1} to {i} failed dense re-validation: "
+                                    f"{_describe_invalid(world, q_mid)}")
+        before = now
+    return checks, ""
+
+
 def plan_motion(
     world: World,
     control_set: ControlSet,
@@ -207,12 +239,14 @@ def plan_motion(
     simplify: bool = True,
     max_step: float = 0.05,
     direct: bool = True,
+    sweep_step: float | None = sweep.SWEEP_STEP,
 ) -> MotionResult:
     """Plan a collision-free path from ``start`` to ``goal`` moving only ``control_set``.
 
     ``max_step`` bounds every joint's change between returned rows (joint units); every
-    returned row has been checked (OMPL itself checks edges every ``2 * max_step``).
-    ``direct=False`` always runs the planner (benchmarks).
+    returned row has been checked, and so have configurations between rows at which no robot
+    point moves more than ``sweep_step`` (m; None: rows only). OMPL itself checks edges
+    every ``2 * max_step``. ``direct=False`` always runs the planner (benchmarks).
     """
     from tamp_mj.motion import ompl_backend
 
@@ -228,6 +262,17 @@ def plan_motion(
     x_start, x_goal = chart.from_q(start), chart.from_q(goal)
     goal_q = chart.to_q(x_goal)
     checks = 0
+    points = sweep.robot_points(world) if sweep_step is not None else None
+
+    def refine(xs: np.ndarray) -> np.ndarray:
+        """The sweep's planning points between consecutive planning points ``xs``."""
+        if points is None or sweep_step is None:
+            return xs[:0]
+        tracked = [points(q) for q in chart.to_q(xs)]
+        return np.concatenate([xs[:0]] + [
+            sweep.between(xs[i - 1], xs[i], tracked[i - 1], tracked[i], sweep_step)
+            for i in builtins.range(1, len(xs))
+        ])
 
     def is_valid_x(x: np.ndarray) -> bool:
         nonlocal checks
@@ -265,13 +310,14 @@ def plan_motion(
                 is_valid_x,
                 np.random.default_rng(attempt_seed),
                 max_checks=SIMPLIFY_CHECKS,
+                refine=refine,
             )
         rows = chart.to_q(paths.interpolate(waypoints, max_step, chart.wrapped))
         nonlocal checks
-        for i, q in enumerate(rows):
-            checks += 1
-            if not world.is_valid(q):
-                return None, f"row {i} failed dense re-validation: {_describe_invalid(world, q)}"
+        n, why = path_collision(world, rows, sweep_step=sweep_step, points=points)
+        checks += n
+        if why:
+            return None, why
         nonlocal kept
         kept = waypoints
         return rows, ""
@@ -279,14 +325,15 @@ def plan_motion(
     kept = np.empty((0, len(chart.lead)))
     simplify_time = 0.0
     rows: np.ndarray | None = None
-    if direct and paths.segment_valid(x_start, x_goal, max_step, chart.wrapped, is_valid_x):
-        used = "direct"
+    used = "direct"
+    outcome = "timeout"
+    if direct and paths.segment_valid(x_start, x_goal, max_step, chart.wrapped, is_valid_x,
+                                      refine):
         t1 = time.perf_counter()
         rows, outcome = post_process(np.array([x_start, x_goal]), seed)
         simplify_time = time.perf_counter() - t1
-    else:
+    if rows is None:
         used = name
-        outcome = "timeout"
         # OMPL samples its edges every EDGE_RESOLUTION * max_step (Euclidean, joint units);
         # every row of the final path is checked afterwards. A row that fails (a collision
         # between OMPL's samples) reruns the query with a derived seed, within time_limit.
@@ -347,6 +394,7 @@ __all__ = [
     "MotionResult",
     "MotionStatus",
     "joint_chart",
+    "path_collision",
     "plan_motion",
     "resolve_planner",
 ]

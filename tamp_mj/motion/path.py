@@ -14,6 +14,9 @@ from collections.abc import Callable
 import numpy as np
 
 Validity = Callable[[np.ndarray], bool]
+#: Points of a segment (ends included) -> further points between them to check: a caller's
+#: finer resolution where a joint step moves the robot far (see tamp_mj.motion.sweep).
+Refine = Callable[[np.ndarray], np.ndarray]
 
 
 def difference(a: np.ndarray, b: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
@@ -41,13 +44,17 @@ def segment(a: np.ndarray, b: np.ndarray, step: float, wrapped: np.ndarray) -> n
 
 
 def segment_valid(
-    a: np.ndarray, b: np.ndarray, step: float, wrapped: np.ndarray, is_valid: Validity
+    a: np.ndarray, b: np.ndarray, step: float, wrapped: np.ndarray, is_valid: Validity,
+    refine: Refine | None = None,
 ) -> bool:
     """All interior points valid (the end points are the caller's business)."""
-    points = segment(a, b, step, wrapped)[1:-1]
+    points = segment(a, b, step, wrapped)
+    inner = points[1:-1]
     # Check from the middle outwards: collisions are found sooner on average.
-    order = np.argsort(np.abs(np.arange(len(points)) - 0.5 * (len(points) - 1)), kind="stable")
-    return all(is_valid(points[i]) for i in order)
+    order = np.argsort(np.abs(np.arange(len(inner)) - 0.5 * (len(inner) - 1)), kind="stable")
+    if not all(is_valid(inner[i]) for i in order):
+        return False
+    return refine is None or all(is_valid(p) for p in refine(points))
 
 
 def interpolate(waypoints: np.ndarray, max_step: float, wrapped: np.ndarray) -> np.ndarray:
@@ -76,6 +83,7 @@ def shortcut(
     max_checks: int = 2000,
     max_attempts: int = 60,
     time_budget: float = 0.25,
+    refine: Refine | None = None,
 ) -> np.ndarray:
     """Random shortcutting: replace the stretch between two path points by a straight segment.
 
@@ -84,7 +92,8 @@ def shortcut(
     depends on the seed only; ``time_budget`` is a safety stop that only a heavily loaded
     machine reaches (and only then can two runs differ). A greedy pass first drops
     waypoints whose neighbours see each other; then random pairs of points anywhere on
-    the path are joined when the segment between them is valid.
+    the path are joined when the segment between them is valid (checked every ``step``,
+    then at ``refine``'s further points when given).
     """
     path = np.array(waypoints, dtype=float)
     deadline = time.perf_counter() + time_budget
@@ -92,9 +101,15 @@ def shortcut(
 
     def valid(a: np.ndarray, b: np.ndarray) -> bool:
         nonlocal spent
-        points = segment(a, b, step, wrapped)[1:-1]
-        spent += len(points)
-        return all(is_valid(p) for p in points)
+        points = segment(a, b, step, wrapped)
+        spent += len(points) - 2
+        if not all(is_valid(p) for p in points[1:-1]):
+            return False  # the coarse points reject most shortcuts cheaply
+        if refine is None:
+            return True
+        extra = refine(points)
+        spent += len(extra)
+        return all(is_valid(p) for p in extra)
 
     def exhausted() -> bool:
         return spent >= max_checks or time.perf_counter() >= deadline
