@@ -22,11 +22,13 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
 from tamp_mj.errors import RenderError, UnknownNameError
+
+_C = TypeVar("_C", bound="_Closing")
 
 if TYPE_CHECKING:
     import mujoco
@@ -110,7 +112,23 @@ def fast_visual_options(model: mujoco.MjModel) -> None:
     model.vis.quality.offsamples = 0
 
 
-class Renderer:
+class _Closing:
+    """Context-manager protocol for resources with a ``close()`` (GL contexts, encoders)."""
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+    def __enter__(self: _C) -> _C:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+class Renderer(_Closing):
     """Off-screen renderer for one model and camera; use as a context manager."""
 
     def __init__(
@@ -170,17 +188,8 @@ class Renderer:
             self._context = None
             self._gl.free()
 
-    def __enter__(self) -> Renderer:
-        return self
 
-    def __exit__(
-        self, exc_type: type[BaseException] | None, exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
-
-
-class VideoWriter:
+class VideoWriter(_Closing):
     """mp4 (H.264 via imageio-ffmpeg) or gif clip writer; a context manager."""
 
     def __init__(self, path: str | Path, *, fps: int = 30) -> None:
@@ -209,15 +218,6 @@ class VideoWriter:
 
     def close(self) -> None:
         self._writer.close()
-
-    def __enter__(self) -> VideoWriter:
-        return self
-
-    def __exit__(
-        self, exc_type: type[BaseException] | None, exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
 
 def keyframe_strip(frames: Sequence[np.ndarray], labels: Sequence[str]) -> np.ndarray:
