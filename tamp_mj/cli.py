@@ -39,7 +39,8 @@ def build_parser() -> argparse.ArgumentParser:
     for name, (module_name, help_text) in COMMANDS.items():
         module = importlib.import_module(f"tamp_mj.commands.{module_name}")
         cmd = sub.add_parser(name, help=help_text, description=help_text)
-        cmd.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+        cmd.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                         help=argparse.SUPPRESS)
         module.add_arguments(cmd)
         cmd.set_defaults(_run=module.run)
     return parser

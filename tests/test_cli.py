@@ -29,3 +29,15 @@ def test_unknown_subcommand_exits_2_without_traceback() -> None:
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert "invalid choice" in proc.stderr
+
+
+@pytest.mark.parametrize("where", ["before", "after"])
+def test_library_error_is_one_line_and_debug_shows_traceback(tmp_path, where: str) -> None:
+    missing = str(tmp_path / "missing.xml")
+    plain = _run("check", missing)
+    assert plain.returncode == 2
+    assert "Traceback" not in plain.stderr
+    assert plain.stderr.count("\n") == 1 and "missing.xml" in plain.stderr
+    args = ("--debug", "check", missing) if where == "before" else ("check", missing, "--debug")
+    debug = _run(*args)
+    assert "Traceback" in debug.stderr and "ConfigError" in debug.stderr
