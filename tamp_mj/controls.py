@@ -158,6 +158,34 @@ class ControlSet:
         delta, *_ = np.linalg.lstsq(np.array(rows), np.array(target), rcond=None)
         return np.clip(0.5 + delta, 0.0, 1.0)
 
+    @functools.cached_property
+    def joint_motion(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lead, mix): the joints this set moves, as a linear map from its lead joints.
+
+        ``lead`` holds one robot-joint index per control that moves a joint (the first joint
+        it moves); when the lead joints move by ``dx``, q moves by ``mix @ dx`` (a control
+        that drives several joints, like the gripper's two fingers, gives its followers
+        their ratio to the lead). Probed once, at the centre of the controls: two values a
+        quarter apart clamp no joint, and turn a wrapped yaw by a quarter turn, not a full one.
+        """
+        centre = np.full(self.size, 0.5)
+        q_ref = self.to_config(centre)
+        wrapped = np.array([j == "base_yaw" for j in self.robot_joints])
+        columns: list[np.ndarray] = []
+        lead: list[int] = []
+        for k in range(self.size):
+            c_lo, c_hi = centre.copy(), centre.copy()
+            c_lo[k], c_hi[k] = 0.25, 0.5
+            dq = self.to_config(c_hi, q_ref) - self.to_config(c_lo, q_ref)
+            dq[wrapped] = (dq[wrapped] + np.pi) % (2 * np.pi) - np.pi
+            moved = np.flatnonzero(np.abs(dq) > 1e-12)
+            if len(moved) == 0:
+                continue
+            lead.append(int(moved[0]))
+            columns.append(np.where(np.abs(dq) > 1e-12, dq / dq[moved[0]], 0.0))
+        mix = np.column_stack(columns) if columns else np.zeros((len(q_ref), 0))
+        return np.array(lead, dtype=int), mix
+
     def _limits(self) -> dict[str, tuple[float, float]]:
         limits = {
             j: (float(a), float(b))

@@ -80,6 +80,13 @@ class LinearControls:
             q[list(group)] = self.lo[k] + c[k] * (self.hi[k] - self.lo[k])
         return q
 
+    @property
+    def joint_motion(self) -> tuple[np.ndarray, np.ndarray]:
+        mix = np.zeros((N_JOINTS, len(self.groups)))
+        for k, group in enumerate(self.groups):
+            mix[list(group), k] = 1.0
+        return np.array([g[0] for g in self.groups]), mix
+
     def from_config(self, q: np.ndarray) -> np.ndarray:
         rows = zip(self.groups, self.lo, self.hi, strict=True)
         return np.array([(q[g[0]] - lo) / (hi - lo) for g, lo, hi in rows])

@@ -46,6 +46,7 @@ from tamp_mj.motion import sweep
 
 if TYPE_CHECKING:
     from tamp_mj.controls import ControlSet
+    from tamp_mj.motion import ompl_backend
     from tamp_mj.world import World
 
 # Kept in step with ompl_backend.PLANNER_CLASSES (that module is imported lazily). Not here:
@@ -71,8 +72,15 @@ KAUTHAM_ALIASES: dict[str, str] = {f"ompl{name}": name for name in PLANNERS}
 SIMPLIFY_CHECKS = 1500
 # OMPL's edge-check step as a multiple of max_step. 2 saves ~15 % of the planner's checks on
 # the kitchen queries and no query needed a rerun in 80 (3 and 4 made 5-25 % fail 3 runs).
-EDGE_RESOLUTION = 2.0
-_ATTEMPTS = 3  # OMPL runs per query when a row of its path fails the dense re-validation
+EDGE_RESOLUTION = 4.0
+# Edge-check step of the local OMPL runs that repair a stretch failing the dense
+# re-validation, as a multiple of max_step; _REPAIRS of them per path at most.
+REPAIR_RESOLUTION = 2.0
+_REPAIRS = 4
+REPAIR_BUDGET = 1000  # validity checks per repair: a harder one reruns the query instead
+REPAIR_TIME_SHARE = 0.1  # of the time limit, at most, per repair
+# OMPL runs per query, at finer edge checks each time its path could not be repaired.
+EDGE_RESOLUTIONS = (EDGE_RESOLUTION, EDGE_RESOLUTION / 2, EDGE_RESOLUTION / 4)
 
 
 class MotionStatus(Enum):
@@ -136,38 +144,22 @@ class JointChart:
 
 
 def joint_chart(world: World, control_set: ControlSet, q_ref: np.ndarray) -> JointChart:
-    """Planning dimensions of ``control_set``, found by probing its control-to-joint map."""
+    """Planning dimensions of ``control_set`` (its cached :attr:`ControlSet.joint_motion`)
+    around ``q_ref``, bounded by ``world``'s joint limits."""
     q_ref = np.asarray(q_ref, dtype=float).copy()
     lower_all, upper_all, wrapped_all = joint_limits(world)
-    c_ref = np.asarray(control_set.from_config(q_ref), dtype=float)
-    columns: list[np.ndarray] = []
-    lead: list[int] = []
-    followers: list[int] = []
-    for k in range(len(c_ref)):
-        # Two interior control values a quarter apart: no clamping, and a wrapped joint
-        # (yaw = 2 pi c, returned wrapped) moves by a quarter turn, not a full one.
-        c_lo, c_hi = c_ref.copy(), c_ref.copy()
-        c_lo[k], c_hi[k] = 0.25, 0.5
-        dq = control_set.to_config(c_hi, q_ref) - control_set.to_config(c_lo, q_ref)
-        dq[wrapped_all] = (dq[wrapped_all] + np.pi) % (2 * np.pi) - np.pi
-        moved = np.flatnonzero(np.abs(dq) > 1e-12)
-        if len(moved) == 0:
-            continue
-        lead.append(int(moved[0]))
-        followers.extend(int(j) for j in moved[1:])
-        columns.append(np.where(np.abs(dq) > 1e-12, dq / dq[moved[0]], 0.0))
-    idx = np.array(lead, dtype=int)
-    mix = np.column_stack(columns) if columns else np.zeros((len(q_ref), 0))
-    wrapped = wrapped_all[idx]
+    lead, mix = control_set.joint_motion
+    moved = np.abs(mix) > 1e-12
+    moved[lead, np.arange(len(lead))] = False
     return JointChart(
         q_ref=q_ref,
-        lead=idx,
-        lower=lower_all[idx],
-        upper=upper_all[idx],
-        wrapped=wrapped,
-        followers=np.array(followers, dtype=int),
+        lead=lead,
+        lower=lower_all[lead],
+        upper=upper_all[lead],
+        wrapped=wrapped_all[lead],
+        followers=np.flatnonzero(moved.any(axis=1)),
         mix=mix,
-        offset=q_ref - mix @ q_ref[idx],
+        offset=q_ref - mix @ q_ref[lead],
     )
 
 
@@ -199,6 +191,56 @@ def _describe_invalid(world: World, q: np.ndarray) -> str:
     return "in collision: " + ", ".join(f"{a}/{b}" for a, b in pairs)
 
 
+class _RowChecker:
+    """Validates path rows in order: each row, and with ``points`` the configurations
+    between it and the row before at which no tracked point moves more than ``sweep_step``
+    (:func:`sweep.between`). Rows are accepted in batches; a batch that fails is forgotten,
+    so the next batch continues from the last accepted row (a repaired stretch)."""
+
+    def __init__(self, world: World, sweep_step: float | None,
+                 points: sweep.Points | None) -> None:
+        self.world, self.sweep_step = world, sweep_step
+        self.points = points if sweep_step is not None else None
+        self.checks = 0
+        self.accepted = 0                       # rows accepted so far
+        self._last: tuple[np.ndarray, np.ndarray | None] | None = None  # (row, its points)
+
+    def accept_end(self, rows: np.ndarray) -> str:
+        """Like :meth:`accept` for ``rows`` whose inner rows, and the sweep between all of
+        them, the caller has checked with the same test: only the last row is checked."""
+        q = rows[-1]
+        self.checks += 1
+        if not self.world.is_valid(q):
+            return (f"row {self.accepted + len(rows) - 1} failed dense re-validation: "
+                    f"{_describe_invalid(self.world, q)}")
+        self.accepted += len(rows)
+        self._last = (q, None)  # its points are computed if a checked batch follows
+        return ""
+
+    def accept(self, rows: np.ndarray) -> str:
+        """Check ``rows`` (following the accepted ones); "" and accept them, or why not."""
+        world, points, last = self.world, self.points, self._last
+        if last is not None and last[1] is None and points is not None:
+            last = (last[0], points(last[0]))
+        for i, q in enumerate(rows, start=self.accepted):
+            self.checks += 1
+            if not world.is_valid(q):
+                return f"row {i} failed dense re-validation: {_describe_invalid(world, q)}"
+            if points is None:
+                continue
+            now = points(q)
+            if last is not None:
+                for q_mid in sweep.between(last[0], q, last[1], now, self.sweep_step):
+                    self.checks += 1
+                    if not world.is_valid(q_mid):
+                        return (f"sweep from row {i - 1} to {i} failed dense re-validation: "
+                                f"{_describe_invalid(world, q_mid)}")
+            last = (q, now)
+        self.accepted += len(rows)
+        self._last = last
+        return ""
+
+
 def path_collision(world: World, rows: np.ndarray, *, sweep_step: float | None = sweep.SWEEP_STEP,
                    points: sweep.Points | None = None) -> tuple[int, str]:
     """(validity checks made, why the path collides or ""): every row of ``rows`` (full
@@ -207,23 +249,9 @@ def path_collision(world: World, rows: np.ndarray, *, sweep_step: float | None =
     (default: :func:`sweep.robot_points` of ``world`` as it is now, attached objects too)."""
     if sweep_step is not None and points is None:
         points = sweep.robot_points(world)
-    checks = 0
-    before = None
-    for i, q in enumerate(rows):
-        checks += 1
-        if not world.is_valid(q):
-            return checks, f"row {i} failed dense re-validation: {_describe_invalid(world, q)}"
-        if points is None or sweep_step is None:
-            continue
-        now = points(q)
-        if before is not None:
-            for q_mid in sweep.between(rows[i - 1], q, before, now, sweep_step):
-                checks += 1
-                if not world.is_valid(q_mid):
-                    return checks, (f"sweep from row {i - 1} to {i} failed dense re-validation: "
-                                    f"{_describe_invalid(world, q_mid)}")
-        before = now
-    return checks, ""
+    checker = _RowChecker(world, sweep_step, points)
+    why = checker.accept(rows)
+    return checker.checks, why
 
 
 def plan_motion(
@@ -246,145 +274,257 @@ def plan_motion(
     ``max_step`` bounds every joint's change between returned rows (joint units); every
     returned row has been checked, and so have configurations between rows at which no robot
     point moves more than ``sweep_step`` (m; None: rows only). OMPL itself checks edges
-    every ``2 * max_step``. ``direct=False`` always runs the planner (benchmarks).
+    every ``EDGE_RESOLUTION * max_step``. ``direct=False`` always runs the planner
+    (benchmarks).
     """
     from tamp_mj.motion import ompl_backend
 
     name = resolve_planner(planner)
-    t0 = time.perf_counter()
     start = np.asarray(start, dtype=float).copy()
-    goal = np.asarray(goal, dtype=float)
     chart = joint_chart(world, control_set, start)
     if not ompl_backend.supports(name, chart.wrapped):
         valid = [p for p in PLANNERS if ompl_backend.supports(p, chart.wrapped)]
         raise UnknownNameError(f"planner for control set {control_set.name!r}", name, valid)
-    joint_names = _joint_names(control_set, len(start))
-    x_start, x_goal = chart.from_q(start), chart.from_q(goal)
-    goal_q = chart.to_q(x_goal)
-    checks = 0
-    points = sweep.robot_points(world) if sweep_step is not None else None
+    query = _Query(world, chart, name, time_limit, range, max_step, sweep_step, simplify)
+    refused = query.check_ends(start, np.asarray(goal, dtype=float),
+                               _joint_names(control_set, len(start)))
+    return refused if refused is not None else query.run(seed, direct)
 
-    def refine(xs: np.ndarray) -> np.ndarray:
+
+class _Query:
+    """One :func:`plan_motion` call: its planning coordinates, counters and stages."""
+
+    def __init__(self, world: World, chart: JointChart, planner: str, time_limit: float,
+                 range_: float | None, max_step: float, sweep_step: float | None,
+                 simplify: bool) -> None:
+        self.t0 = time.perf_counter()
+        self.world, self.chart, self.planner = world, chart, planner
+        self.time_limit, self.range, self.max_step = time_limit, range_, max_step
+        self.sweep_step, self.simplify = sweep_step, simplify
+        self.points = sweep.robot_points(world) if sweep_step is not None else None
+        self.checks = 0
+        self.repair_time = 0.0   # s in OMPL runs repairing edges: planning, not simplification
+        self.repair_checks = 0   # their validity checks (not charged to SIMPLIFY_CHECKS)
+        self.simplified = 0      # checks charged to SIMPLIFY_CHECKS, all OMPL runs together
+        self.passed: set[bytes] = set()  # edge_key of the edges that passed edge_ok
+        self.x_start = self.x_goal = np.empty(0)
+
+    # ------------------------------------------------------------------ validity
+
+    def is_valid_x(self, x: np.ndarray) -> bool:
+        self.checks += 1
+        return bool(self.world.is_valid(self.chart.to_q(x)))
+
+    def refine(self, xs: np.ndarray) -> np.ndarray:
         """The sweep's planning points between consecutive planning points ``xs``."""
-        if points is None or sweep_step is None:
+        if self.points is None or self.sweep_step is None:
             return xs[:0]
-        tracked = [points(q) for q in chart.to_q(xs)]
+        tracked = [self.points(q) for q in self.chart.to_q(xs)]
         return np.concatenate([xs[:0]] + [
-            sweep.between(xs[i - 1], xs[i], tracked[i - 1], tracked[i], sweep_step)
+            sweep.between(xs[i - 1], xs[i], tracked[i - 1], tracked[i], self.sweep_step)
             for i in builtins.range(1, len(xs))
         ])
 
-    def is_valid_x(x: np.ndarray) -> bool:
-        nonlocal checks
-        checks += 1
-        return bool(world.is_valid(chart.to_q(x)))
+    def spent(self) -> int:
+        """Validity checks made outside repairs (the simplification budget's unit)."""
+        return self.checks - self.repair_checks
 
-    def failed(status: MotionStatus, message: str) -> MotionResult:
-        return MotionResult(status, None, time.perf_counter() - t0, 0.0, checks, message, name)
+    def edge_key(self, a: np.ndarray, b: np.ndarray) -> bytes:
+        """The edge a -> b up to turns of its wrapped angles (they give the same checks)."""
+        ends = np.array([a, b])
+        wrapped = self.chart.wrapped
+        ends[:, wrapped] = np.mod(ends[:, wrapped], 2 * np.pi)
+        return ends.tobytes()
 
-    for status, x, q, label in (
-        (MotionStatus.INVALID_START, x_start, start, "start"),
-        (MotionStatus.INVALID_GOAL, x_goal, goal_q, "goal"),
-    ):
-        violations = _limit_violations(chart, x, joint_names)
-        if violations:
-            return failed(status, f"{label} outside joint limits: " + "; ".join(violations))
-        checks += 1
-        if not world.is_valid(q):
-            return failed(status, f"{label} {_describe_invalid(world, q)}")
-    coupled = chart.followers
-    if len(coupled) and not np.allclose(goal_q[coupled], goal[coupled], atol=1e-6):
-        return failed(
-            MotionStatus.INVALID_GOAL,
-            "goal breaks the control set's coupling of "
-            + ", ".join(joint_names[i] for i in coupled),
+    def edge_ok(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """The straight edge a -> b at the final criterion (every ``max_step``, then the
+        sweep between those points), ends excluded; edges that pass are remembered."""
+        key = self.edge_key(a, b)
+        if key in self.passed:
+            return True
+        if not paths.segment_valid(a, b, self.max_step, self.chart.wrapped, self.is_valid_x,
+                                   self.refine):
+            return False
+        self.passed.add(key)
+        return True
+
+    def result(self, status: MotionStatus, message: str, used: str, simplify_time: float = 0.0,
+               rows: np.ndarray | None = None, kept: np.ndarray | None = None) -> MotionResult:
+        plan_time = time.perf_counter() - self.t0 - simplify_time
+        if rows is None or kept is None:
+            return MotionResult(status, None, plan_time, simplify_time, self.checks, message,
+                                used)
+        return MotionResult(status, rows, plan_time, simplify_time, self.checks, message, used,
+                            len(kept), paths.length(kept, self.chart.wrapped))
+
+    def check_ends(self, start: np.ndarray, goal: np.ndarray,
+                   joint_names: tuple[str, ...]) -> MotionResult | None:
+        """The refusal for a start or goal out of limits, in collision or breaking the
+        control set's coupling; None when both are fine."""
+        chart = self.chart
+        self.x_start, self.x_goal = chart.from_q(start), chart.from_q(goal)
+        goal_q = chart.to_q(self.x_goal)
+        for status, x, q, label in (
+            (MotionStatus.INVALID_START, self.x_start, start, "start"),
+            (MotionStatus.INVALID_GOAL, self.x_goal, goal_q, "goal"),
+        ):
+            violations = _limit_violations(chart, x, joint_names)
+            if violations:
+                return self.result(status, f"{label} outside joint limits: "
+                                   + "; ".join(violations), self.planner)
+            self.checks += 1
+            if not self.world.is_valid(q):
+                return self.result(status, f"{label} {_describe_invalid(self.world, q)}",
+                                   self.planner)
+        coupled = chart.followers
+        if len(coupled) and not np.allclose(goal_q[coupled], goal[coupled], atol=1e-6):
+            return self.result(MotionStatus.INVALID_GOAL,
+                               "goal breaks the control set's coupling of "
+                               + ", ".join(joint_names[i] for i in coupled), self.planner)
+        return None
+
+    # ------------------------------------------------------------------ stages
+
+    def ompl(self, a: np.ndarray, b: np.ndarray, factor: float, seed: int,
+             budget: int | None = None) -> ompl_backend.BackendResult | None:
+        """One OMPL run from ``a`` to ``b``, edges checked every ``factor * max_step``,
+        stopped after ``budget`` validity checks; None when the time limit is used up."""
+        from tamp_mj.motion import ompl_backend
+
+        remaining = self.time_limit - (time.perf_counter() - self.t0)
+        if remaining <= 0:
+            return None
+        stop = None
+        if budget is not None:
+            last = self.checks + budget
+            stop = lambda: self.checks >= last  # noqa: E731 (polled by OMPL: keep it small)
+            # a safety net: the budget in checks is what normally ends a repair
+            remaining = min(remaining, REPAIR_TIME_SHARE * self.time_limit)
+        chart = self.chart
+        return ompl_backend.solve(
+            lower=chart.lower, upper=chart.upper, wrapped=chart.wrapped, start=a, goal=b,
+            is_valid=self.is_valid_x, resolution=factor * self.max_step, planner=self.planner,
+            time_limit=remaining, range_=self.range, seed=seed, stop=stop,
         )
 
-    def post_process(waypoints: np.ndarray, attempt_seed: int) -> tuple[np.ndarray | None, str]:
-        """Shortcut, interpolate and re-validate every row: (rows, "") or (None, why)."""
-        if simplify and len(waypoints) > 2:
-            waypoints = paths.shortcut(
-                waypoints,
-                max_step,
-                chart.wrapped,
-                is_valid_x,
-                np.random.default_rng(attempt_seed),
-                max_checks=SIMPLIFY_CHECKS,
-                refine=refine,
-            )
-        rows = chart.to_q(paths.interpolate(waypoints, max_step, chart.wrapped))
-        nonlocal checks
-        n, why = path_collision(world, rows, sweep_step=sweep_step, points=points)
-        checks += n
-        if why:
-            return None, why
-        nonlocal kept
-        kept = waypoints
-        return rows, ""
+    def repair(self, a: np.ndarray, b: np.ndarray, seed: int) -> np.ndarray | None:
+        """A local path from ``a`` to ``b`` (both valid) around what cut their edge: OMPL
+        at ``REPAIR_RESOLUTION`` within ``REPAIR_BUDGET`` checks, its waypoints thinned
+        greedily. None when it finds none (then the query is rerun)."""
+        t, checks = time.perf_counter(), self.checks
+        detour = self.ompl(a, b, REPAIR_RESOLUTION, seed, REPAIR_BUDGET)
+        self.repair_time += time.perf_counter() - t
+        self.repair_checks += self.checks - checks
+        if detour is None or detour.waypoints is None:
+            return None
+        return paths.unwrap(detour.waypoints, self.chart.wrapped, a)
 
-    kept = np.empty((0, len(chart.lead)))
-    simplify_time = 0.0
-    rows: np.ndarray | None = None
-    used = "direct"
-    outcome = "timeout"
-    if direct and paths.segment_valid(x_start, x_goal, max_step, chart.wrapped, is_valid_x,
-                                      refine):
-        t1 = time.perf_counter()
-        rows, outcome = post_process(np.array([x_start, x_goal]), seed)
-        simplify_time = time.perf_counter() - t1
-    if rows is None:
-        used = name
-        # OMPL samples its edges every EDGE_RESOLUTION * max_step (Euclidean, joint units);
-        # every row of the final path is checked afterwards. A row that fails (a collision
-        # between OMPL's samples) reruns the query with a derived seed, within time_limit.
-        for attempt in builtins.range(_ATTEMPTS):
-            remaining = time_limit - (time.perf_counter() - t0)
-            if remaining <= 0:
+    def settle(self, waypoints: np.ndarray, seed: int) -> np.ndarray | None:
+        """OMPL's waypoints with every edge checked at the final criterion: a greedy pass
+        drops waypoints whose neighbours see each other; an edge kept that fails (OMPL
+        checked it more coarsely) is replaced by :meth:`repair`'s local path, whose edges
+        are settled in turn. None when a repair fails or ``_REPAIRS`` are used up.
+
+        The pass runs from the goal backwards: the edges that cannot be repaired are almost
+        always the goal's (a grasp or place configuration is a narrow spot), and finding
+        that first wastes no work on the rest of a path that is then given up.
+        """
+        path = list(waypoints[::-1])
+        checked = [False] * (len(path) - 1)  # per edge: known to pass edge_ok
+        repairs, spent_before = 0, self.spent()
+        i = 0
+        while i + 1 < len(path):
+            if (self.simplify and i + 2 < len(path)
+                    and self.simplified + self.spent() - spent_before < SIMPLIFY_CHECKS
+                    and self.edge_ok(path[i], path[i + 2])):
+                del path[i + 1]
+                checked[i:i + 2] = [True]
+                continue
+            if not checked[i]:
+                if self.edge_ok(path[i], path[i + 1]):
+                    checked[i] = True
+                else:
+                    repairs += 1
+                    detour = (self.repair(path[i], path[i + 1], seed + 7919 * repairs)
+                              if repairs <= _REPAIRS else None)
+                    if detour is None:
+                        return None
+                    path[i + 1:i + 1] = list(detour[1:-1])
+                    checked[i:i + 1] = [False] * (len(detour) - 1)
+                    continue
+            i += 1
+        return paths.unwrap(np.array(path[::-1]), self.chart.wrapped, path[-1])
+
+    def finish(self, waypoints: np.ndarray, seed: int) -> tuple[np.ndarray | None, np.ndarray, str]:
+        """Random shortcuts (what is left of ``SIMPLIFY_CHECKS``), interpolation to
+        ``max_step`` and the dense re-validation of every row: (rows, waypoints, "") or
+        (None, waypoints, why).
+
+        The rows of an edge are the points :meth:`edge_ok` checks, and the sweep between
+        them is the same too; an edge that passed it is therefore not checked twice, only
+        its end row is (the waypoint itself)."""
+        if self.simplify and len(waypoints) > 2:
+            spent = self.spent()
+            waypoints = paths.shortcut(
+                waypoints, self.chart.wrapped, self.edge_ok, self.is_valid_x,
+                np.random.default_rng(seed),
+                exhausted=lambda: self.simplified + self.spent() - spent >= SIMPLIFY_CHECKS,
+            )
+            self.simplified += self.spent() - spent
+        chart = self.chart
+        checker = _RowChecker(self.world, self.sweep_step, self.points)
+        rows = [chart.to_q(waypoints[:1])]
+        why = checker.accept(rows[0])
+        for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
+            if why:
+                break
+            stretch = chart.to_q(paths.segment(a, b, self.max_step, chart.wrapped)[1:])
+            if self.edge_key(a, b) in self.passed:
+                why = checker.accept_end(stretch)
+            else:
+                why = checker.accept(stretch)
+            rows.append(stretch)
+        self.checks += checker.checks
+        return (None if why else np.concatenate(rows)), waypoints, why
+
+    def run(self, seed: int, direct: bool) -> MotionResult:
+        """Direct edge, else OMPL runs (at most ``_ATTEMPTS``) until one path settles and
+        passes the dense re-validation."""
+        x_start, x_goal = self.x_start, self.x_goal
+        simplify_time = 0.0
+        if direct and self.edge_ok(x_start, x_goal):
+            t1 = time.perf_counter()
+            rows, kept, why = self.finish(np.array([x_start, x_goal]), seed)
+            simplify_time = time.perf_counter() - t1
+            if rows is not None:
+                return self.result(MotionStatus.EXACT, "", "direct", simplify_time, rows, kept)
+        outcome = "timeout"
+        for attempt, resolution in enumerate(EDGE_RESOLUTIONS):
+            run_seed = seed + attempt * 1_000_003
+            found = self.ompl(x_start, x_goal, resolution, run_seed)
+            if found is None:
                 outcome = "timeout"
                 break
-            result = ompl_backend.solve(
-                lower=chart.lower,
-                upper=chart.upper,
-                wrapped=chart.wrapped,
-                start=x_start,
-                goal=x_goal,
-                is_valid=is_valid_x,
-                resolution=EDGE_RESOLUTION * max_step,
-                planner=name,
-                time_limit=remaining,
-                range_=range,
-                seed=seed + attempt * 1_000_003,
-            )
-            outcome = result.status
-            if result.waypoints is None:
+            outcome = found.status
+            if found.waypoints is None:
                 break
-            t1 = time.perf_counter()
-            waypoints = paths.unwrap(result.waypoints, chart.wrapped, x_start)
-            rows, why = post_process(waypoints, seed + attempt * 1_000_003)
-            simplify_time += time.perf_counter() - t1
+            t1, repair_before, spent = time.perf_counter(), self.repair_time, self.spent()
+            settled = self.settle(paths.unwrap(found.waypoints, self.chart.wrapped, x_start),
+                                  run_seed)
+            self.simplified += self.spent() - spent
+            rows, why = None, "an edge of its path could not be repaired"
+            if settled is not None:
+                rows, kept, why = self.finish(settled, run_seed)
+            simplify_time += time.perf_counter() - t1 - (self.repair_time - repair_before)
             if rows is not None:
-                break
+                return self.result(MotionStatus.EXACT, "", self.planner, simplify_time, rows,
+                                   kept)
             outcome = why
-    plan_time = time.perf_counter() - t0 - simplify_time  # checks, OMPL, edge bookkeeping
-    if rows is None:
         status = {
             "approximate": MotionStatus.APPROXIMATE,
             "timeout": MotionStatus.TIMEOUT,
         }.get(outcome, MotionStatus.NO_SOLUTION)
-        return MotionResult(
-            status, None, plan_time, simplify_time, checks, f"{used}: {outcome}", used
-        )
-    return MotionResult(
-        MotionStatus.EXACT,
-        rows,
-        plan_time,
-        simplify_time,
-        checks,
-        "",
-        used,
-        len(kept),
-        paths.length(kept, chart.wrapped),
-    )
+        return self.result(status, f"{self.planner}: {outcome}", self.planner, simplify_time)
 
 
 __all__ = [

@@ -80,6 +80,8 @@ class _Space:
     """State space for given bounds/wrap flags, with array <-> state conversion."""
 
     def __init__(self, lower: np.ndarray, upper: np.ndarray, wrapped: np.ndarray) -> None:
+        self.lower = np.where(wrapped, -np.inf, lower)
+        self.upper = np.where(wrapped, np.inf, upper)
         self.linear = np.flatnonzero(~wrapped)
         self.angles = np.flatnonzero(wrapped)
         self.dim = len(wrapped)
@@ -127,7 +129,10 @@ class _Space:
         return x
 
     def write(self, state: ob.State, x: np.ndarray) -> None:
-        # SO2 states live in [-pi, pi): pi itself is out of bounds for OMPL.
+        # Interpolated points may overshoot a bound by rounding; an out-of-bounds goal makes
+        # OMPL wait for a valid goal state until the time limit. SO2 states live in
+        # [-pi, pi): pi itself is out of bounds for OMPL.
+        x = np.clip(x, self.lower, self.upper)
         wrap = [(float(x[i]) + math.pi) % (2 * math.pi) - math.pi for i in self.angles]
         if self.kind == "vector":
             for k, i in enumerate(self.linear):
@@ -175,8 +180,13 @@ def solve(
     time_limit: float,
     range_: float | None,
     seed: int,
+    stop: Callable[[], bool] | None = None,
 ) -> BackendResult:
-    """Plan from ``start`` to ``goal``; ``resolution`` is the motion-check step in joint units."""
+    """Plan from ``start`` to ``goal``; ``resolution`` is the motion-check step in joint units.
+
+    ``stop``: polled by the planner as well as the time limit; once it says True the run
+    ends as a timeout (a budget counted in the caller's units, e.g. validity checks).
+    """
     previous_level = ou.getLogLevel()
     ou.setLogLevel(ou.LOG_NONE)
     try:
@@ -203,7 +213,14 @@ def solve(
     setup.setOptimizationObjective(objective)
     setup.setPlanner(_make_planner(planner, si, range_))
     t0 = time.perf_counter()
-    status = setup.solve(float(time_limit))
+    # A plain timed condition is polled inline by the planner. SimpleSetup.solve(seconds)
+    # would, for limits of 1 s and more, poll from a helper thread that sleeps in 1 ms
+    # steps and is joined at the end: up to 1 ms lost on every query.
+    ptc = ob.timedPlannerTerminationCondition(float(time_limit))
+    if stop is not None:
+        ptc = ob.plannerOrTerminationCondition(ptc, ob.PlannerTerminationCondition(stop))
+    status = setup.solve(ptc)
+    del ptc
     plan_time = time.perf_counter() - t0
     waypoints = None
     if setup.haveExactSolutionPath():

@@ -8,12 +8,16 @@ at least as dense as OMPL's Euclidean resolution of the same value.
 
 from __future__ import annotations
 
+import collections
+import functools
 import time
 from collections.abc import Callable
 
 import numpy as np
 
 Validity = Callable[[np.ndarray], bool]
+#: (a, b) -> whether the straight edge between two path points is valid, ends excluded.
+Edge = Callable[[np.ndarray, np.ndarray], bool]
 #: Points of a segment (ends included) -> further points between them to check: a caller's
 #: finer resolution where a joint step moves the robot far (see tamp_mj.motion.sweep).
 Refine = Callable[[np.ndarray], np.ndarray]
@@ -50,11 +54,25 @@ def segment_valid(
     """All interior points valid (the end points are the caller's business)."""
     points = segment(a, b, step, wrapped)
     inner = points[1:-1]
-    # Check from the middle outwards: collisions are found sooner on average.
-    order = np.argsort(np.abs(np.arange(len(inner)) - 0.5 * (len(inner) - 1)), kind="stable")
-    if not all(is_valid(inner[i]) for i in order):
+    if not all(is_valid(inner[i]) for i in bisection_order(len(inner))):
         return False
     return refine is None or all(is_valid(p) for p in refine(points))
+
+
+@functools.lru_cache(maxsize=512)
+def bisection_order(n: int) -> tuple[int, ...]:
+    """Indices 0..n-1 of the inner points of a segment, midpoints of ever smaller intervals
+    first (as OMPL orders motion checks): a collision is found sooner on average."""
+    order: list[int] = []
+    intervals = collections.deque([(-1, n)])  # exclusive ends; -1 and n are the end points
+    while intervals:
+        lo, hi = intervals.popleft()
+        if hi - lo < 2:
+            continue
+        mid = (lo + hi) // 2
+        order.append(mid)
+        intervals += [(lo, mid), (mid, hi)]
+    return tuple(order)
 
 
 def interpolate(waypoints: np.ndarray, max_step: float, wrapped: np.ndarray) -> np.ndarray:
@@ -75,53 +93,28 @@ def length(waypoints: np.ndarray, wrapped: np.ndarray) -> float:
 
 def shortcut(
     waypoints: np.ndarray,
-    step: float,
     wrapped: np.ndarray,
-    is_valid: Validity,
+    edge_ok: Edge,
+    point_ok: Validity,
     rng: np.random.Generator,
     *,
-    max_checks: int = 2000,
+    exhausted: Callable[[], bool],
     max_attempts: int = 60,
     time_budget: float = 0.25,
-    refine: Refine | None = None,
 ) -> np.ndarray:
-    """Random shortcutting: replace the stretch between two path points by a straight segment.
+    """Random shortcutting: join two random points of the path by a straight edge.
 
     Why our own and not OMPL's PathSimplifier: its budget is wall-clock time and it draws
-    from OMPL's RNG. This one is bounded by validity checks and attempts, so the result
-    depends on the seed only; ``time_budget`` is a safety stop that only a heavily loaded
-    machine reaches (and only then can two runs differ). A greedy pass first drops
-    waypoints whose neighbours see each other; then random pairs of points anywhere on
-    the path are joined when the segment between them is valid (checked every ``step``,
-    then at ``refine``'s further points when given).
+    from OMPL's RNG. This one stops when the caller's ``exhausted`` says so (a budget in
+    validity checks) or after ``max_attempts``, so the result depends on the seed only;
+    ``time_budget`` is a safety stop that only a heavily loaded machine reaches (and only
+    then can two runs differ). A shortcut is taken when both new waypoints pass
+    ``point_ok`` and the edge between them passes ``edge_ok`` (ends excluded).
     """
     path = np.array(waypoints, dtype=float)
     deadline = time.perf_counter() + time_budget
-    spent = 0
-
-    def valid(a: np.ndarray, b: np.ndarray) -> bool:
-        nonlocal spent
-        points = segment(a, b, step, wrapped)
-        spent += len(points) - 2
-        if not all(is_valid(p) for p in points[1:-1]):
-            return False  # the coarse points reject most shortcuts cheaply
-        if refine is None:
-            return True
-        extra = refine(points)
-        spent += len(extra)
-        return all(is_valid(p) for p in extra)
-
-    def exhausted() -> bool:
-        return spent >= max_checks or time.perf_counter() >= deadline
-
-    i = 0
-    while i + 2 < len(path) and not exhausted():
-        if valid(path[i], path[i + 2]):
-            path = np.delete(path, i + 1, axis=0)
-        else:
-            i += 1
     for _ in range(max_attempts):
-        if len(path) < 3 or exhausted():
+        if len(path) < 3 or exhausted() or time.perf_counter() >= deadline:
             break
         seg_len = np.linalg.norm(difference(path[:-1], path[1:], wrapped), axis=1)
         cum = np.concatenate([[0.0], np.cumsum(seg_len)])
@@ -132,7 +125,7 @@ def shortcut(
             continue
         p0 = _point_on(path, cum, k0, s0, wrapped)
         p1 = _point_on(path, cum, k1, s1, wrapped)
-        if valid(p0, p1):
+        if point_ok(p0) and point_ok(p1) and edge_ok(p0, p1):
             path = _drop_duplicates(
                 np.concatenate([path[: k0 + 1], [p0, p1], path[k1 + 1 :]]), wrapped
             )

@@ -9,6 +9,7 @@ more than the sweep step between two checked configurations.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -24,36 +25,65 @@ Points = Callable[[np.ndarray], np.ndarray]
 
 
 def robot_points(world: World) -> Points | None:
-    """The tracked points of ``world``'s robot as a function of q; None for a world without
-    a MuJoCo model (stand-ins: their paths are checked at the rows only)."""
-    import mujoco
-
-    model = getattr(world, "model", None)
-    if model is None:
+    """The tracked points of ``world``'s robot as a function of q (attached objects as they
+    are now); None for a world without a MuJoCo model (stand-ins: their paths are checked
+    at the rows only)."""
+    if getattr(world, "model", None) is None:
         return None
-    data = mujoco.MjData(model)
-    adr = np.asarray(world.robot.qpos_adr, dtype=int)
-    bodies = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, link)
-                       for link in world.robot.links], dtype=int)
-    bodies = bodies[bodies >= 0]
-    from tamp_mj.world import TOOL_SITE
+    tracker = _TRACKERS.get(world)
+    if tracker is None:
+        tracker = _TRACKERS[world] = _Tracker(world)
+    return tracker.points_function(world)
 
-    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, TOOL_SITE)
-    carried = [(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, att.link),
-                np.asarray(att.relative.pos, dtype=float))
-               for att in world.attached.values()]
 
-    def points(q: np.ndarray) -> np.ndarray:
-        data.qpos[adr] = q
-        mujoco.mj_kinematics(model, data)
-        rows = [data.xpos[bodies]]
-        if site >= 0:
-            rows.append(data.site_xpos[site][None])
-        for body, rel in carried:
-            rows.append((data.xpos[body] + data.xmat[body].reshape(3, 3) @ rel)[None])
-        return np.concatenate(rows)
+class _Tracker:
+    """Kinematics scratch space for one world (an MjData of its planning model: allocating
+    one costs about half a millisecond, more than a short query's planning)."""
 
-    return points
+    def __init__(self, world: World) -> None:
+        import mujoco
+
+        from tamp_mj.world import TOOL_SITE
+
+        model = world.model
+        self.model, self.data, self.mujoco = model, mujoco.MjData(model), mujoco
+        self.adr = np.asarray(world.robot.qpos_adr, dtype=int)
+        body = mujoco.mjtObj.mjOBJ_BODY
+        bodies = np.array([mujoco.mj_name2id(model, body, link) for link in world.robot.links])
+        self.bodies = bodies[bodies >= 0]
+        self.site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, TOOL_SITE)
+        self.body_id = {link: mujoco.mj_name2id(model, body, link) for link in world.robot.links}
+
+    def points_function(self, world: World) -> Points:
+        # Views into the MjData buffers, taken once: attribute access makes a new array.
+        model, kinematics, data = self.model, self.mujoco.mj_kinematics, self.data
+        qpos, xpos = data.qpos, data.xpos
+        adr = self.adr
+        rows: slice | np.ndarray = (slice(int(adr[0]), int(adr[-1]) + 1)
+                                    if np.all(np.diff(adr) == 1) else adr)
+        bodies, k = self.bodies, len(self.bodies)
+        site = data.site_xpos[self.site] if self.site >= 0 else None
+        carried = [(xpos[self.body_id[att.link]],
+                    data.xmat[self.body_id[att.link]].reshape(3, 3),
+                    np.asarray(att.relative.pos, dtype=float))
+                   for att in world.attached.values()]
+        n = k + (site is not None) + len(carried)
+
+        def points(q: np.ndarray) -> np.ndarray:
+            qpos[rows] = q
+            kinematics(model, data)
+            out = np.empty((n, 3))
+            out[:k] = xpos[bodies]
+            if site is not None:
+                out[k] = site
+            for i, (pos, rot, rel) in enumerate(carried, start=n - len(carried)):
+                out[i] = pos + rot @ rel
+            return out
+
+        return points
+
+
+_TRACKERS: weakref.WeakKeyDictionary[World, _Tracker] = weakref.WeakKeyDictionary()
 
 
 def between(a: np.ndarray, b: np.ndarray, pa: np.ndarray, pb: np.ndarray,
