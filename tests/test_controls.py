@@ -102,6 +102,23 @@ def test_sets_move_their_joints_and_invert(robot: Robot, arm: ControlSet) -> Non
         shipped_control_set("tiago_flying")
 
 
+def test_joint_motion_is_the_linear_map_of_the_controls(robot: Robot, arm: ControlSet) -> None:
+    lead, mix = arm.joint_motion
+    # one lead joint per control: torso, seven arm joints, the left finger for both fingers
+    assert [ROBOT_JOINTS[i] for i in lead] == [*ROBOT_JOINTS[3:11], "gripper_left_finger_joint"]
+    assert mix.shape == (15, 9)
+    right = ROBOT_JOINTS.index("gripper_right_finger_joint")
+    assert mix[right, 8] == pytest.approx(1.0)  # the right finger follows the left one
+    # moving the lead joints by dx moves q by mix @ dx (away from any limit)
+    q0 = arm.to_config(np.full(9, 0.5), np.zeros(15))
+    c1 = np.full(9, 0.5)
+    c1[[0, 4, 8]] = 0.6, 0.4, 0.7
+    q1 = arm.to_config(c1, q0)
+    assert np.allclose(q1, q0 + mix @ (q1[lead] - q0[lead]))
+    base_lead, base_mix = shipped_control_set("tiago_base", robot).joint_motion
+    assert list(base_lead) == [0, 1, 2] and np.allclose(base_mix[:3], np.eye(3))
+
+
 def _write(
     tmp_path: Path, body: str, declaration: str = '<?xml version="1" encoding="UTF-8"?>'
 ) -> Path:

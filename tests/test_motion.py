@@ -18,7 +18,7 @@ import pytest
 from tamp_mj.errors import UnknownNameError
 from tamp_mj.geometry import Pose
 from tamp_mj.ik import solve_ik
-from tamp_mj.motion import PLANNERS, MotionResult, MotionStatus, plan_motion
+from tamp_mj.motion import PLANNERS, MotionResult, MotionStatus, path_collision, plan_motion
 
 N_JOINTS = 15
 BASE_RADIUS = 0.2
@@ -250,6 +250,85 @@ def test_yaw_goal_at_exactly_pi_is_inside_the_space() -> None:
     assert_good_path(world, result, start, goal, 0.05)
 
 
+class ThinWallWorld(DiscWorld):
+    """A wall 8 cm thick for the base centre (no disc around it): rows 5 cm apart always
+    catch it, OMPL's edge checks 20 cm apart mostly miss it."""
+
+    def __init__(self) -> None:
+        super().__init__(boxes=())
+
+    def _hits(self, q: np.ndarray) -> bool:
+        return bool(abs(q[0]) < 0.04 and q[1] < 0.4)
+
+
+def test_edges_that_ompl_checked_too_coarsely_are_repaired_locally(monkeypatch) -> None:
+    import tamp_mj.motion as motion
+
+    repairs: list[tuple[np.ndarray, np.ndarray]] = []
+    repair = motion._Query.repair
+
+    def counted(self, a, b, seed):
+        repairs.append((a, b))
+        return repair(self, a, b, seed)
+
+    monkeypatch.setattr(motion._Query, "repair", counted)
+    world = ThinWallWorld()
+    start, goal = config(-0.5, -0.5), config(0.5, -0.5)
+    for seed in range(10):
+        result = plan_motion(world, BASE, start, goal, seed=seed, direct=False)
+        assert_good_path(world, result, start, goal, 0.05)
+        assert np.max(result.path[:, 1]) > 0.4  # around the end of the wall, not through it
+    assert repairs  # OMPL's own paths went through the wall, some of them
+    for a, b in repairs:  # each repair replaced one edge that crosses the wall
+        assert np.sign(a[0]) != np.sign(b[0]) or min(abs(a[0]), abs(b[0])) < 0.04
+
+
+def test_repair_budget_stops_the_planner() -> None:
+    from tamp_mj.motion import ompl_backend
+
+    polls = []
+
+    def stop() -> bool:
+        polls.append(1)
+        return len(polls) > 3
+
+    world = DiscWorld(boxes=((-0.6, 0.6, 0.5, 0.55), (-0.6, 0.6, -0.55, -0.5),
+                             (-0.6, -0.55, -0.6, 0.6), (0.55, 0.6, -0.6, 0.6)))
+    lower, upper = np.array([-1.0, -1.0, -np.pi]), np.array([1.0, 1.0, np.pi])
+    result = ompl_backend.solve(
+        lower=lower, upper=upper, wrapped=np.array([False, False, True]),
+        start=np.array([-0.9, -0.9, 0.0]), goal=np.zeros(3),  # the goal is walled in
+        is_valid=lambda x: world.is_valid(np.r_[x, np.zeros(12)]), resolution=0.1,
+        planner="RRTConnect", time_limit=5.0, range_=None, seed=0, stop=stop,
+    )
+    assert result.waypoints is None and result.plan_time < 1.0 and len(polls) > 3
+
+
+def test_bisection_order_visits_every_inner_point_middle_first() -> None:
+    from tamp_mj.motion.path import bisection_order
+
+    for n in range(40):
+        assert sorted(bisection_order(n)) == list(range(n))
+    assert bisection_order(7)[:3] == (3, 1, 5)
+
+
+def test_shortcut_straightens_within_its_budget() -> None:
+    from tamp_mj.motion.path import length, shortcut
+
+    zigzag = np.array([[0.0, 0.0], [0.2, 1.0], [0.4, -1.0], [0.6, 1.0], [0.8, -1.0], [1.0, 0.0]])
+    wrapped = np.zeros(2, dtype=bool)
+    free = shortcut(zigzag, wrapped, lambda a, b: True, lambda p: True,
+                    np.random.default_rng(0), exhausted=lambda: False)
+    assert length(free, wrapped) < 0.8 * length(zigzag, wrapped)
+    assert np.array_equal(free[0], zigzag[0]) and np.array_equal(free[-1], zigzag[-1])
+    spent = shortcut(zigzag, wrapped, lambda a, b: True, lambda p: True,
+                     np.random.default_rng(0), exhausted=lambda: True)
+    assert np.array_equal(spent, zigzag)
+    walled = shortcut(zigzag, wrapped, lambda a, b: False, lambda p: True,
+                      np.random.default_rng(0), exhausted=lambda: False)
+    assert length(walled, wrapped) == pytest.approx(length(zigzag, wrapped))
+
+
 POST = np.array([np.cos(0.025), np.sin(0.025)])  # a thin post the 1 m boom's tip can sweep
 POST_RADIUS = 0.004
 
@@ -342,6 +421,8 @@ def test_kitchen_arm_to_top_grasp_same_seed_same_path(kitchen) -> None:
     ]
     assert_good_path(kitchen.world, runs[0], kitchen.home, kitchen.top, 0.05)
     assert np.array_equal(runs[0].path, runs[1].path)
+    # the re-validation skipped nothing it had not checked the same way before
+    assert path_collision(kitchen.world, runs[0].path)[1] == ""
     assert np.all(runs[0].path[:, :3] == kitchen.home[:3])  # the base never moves
 
 

@@ -11,16 +11,30 @@ Validity is ``world.is_valid`` on the full configuration, so objects attached in
 (``world.attach``) are carried along and checked: a transfer motion is an ordinary query
 made while the object is attached.
 
-Pipeline of :func:`plan_motion`: start/goal checks (colliding geoms named) -> direct
-segment (when valid, returned without a planner run; ``planner == "direct"``) -> OMPL
-(first exact solution; approximate ones are failures) -> shortcutting (seeded, bounded by
-validity checks) -> interpolation to ``max_step`` -> dense re-validation of every row and of
-configurations between rows, so that no robot point (link origins, tool site, carried object)
-moves more than ``sweep_step`` between checks (:mod:`tamp_mj.motion.sweep`; a joint step
-alone moves the fingertips by centimetres). OMPL checks edges at its own sample points, so
-the re-validation can still fail: a direct segment then goes to the planner, a planned path
-reruns the query with a derived seed (at most three runs, all within ``time_limit``); a path
-that fails is never returned.
+Pipeline of :func:`plan_motion`: start/goal checks (colliding geoms named) -> direct edge
+(when valid, returned without a planner run; ``planner == "direct"``) -> OMPL (first exact
+solution; approximate ones are failures) -> settling -> random shortcuts -> interpolation to
+``max_step`` -> dense re-validation.
+
+The final criterion for an edge between two waypoints: a configuration every ``max_step``
+(in the joint that moves most), and configurations between those so that no robot point
+(link origins, tool site, carried object) moves more than ``sweep_step`` between checks
+(:mod:`tamp_mj.motion.sweep`; a joint step alone moves the fingertips by centimetres). OMPL
+checks its edges much more coarsely (every ``EDGE_RESOLUTIONS[0] * max_step``), which is
+what makes planning fast, so every edge of its path is settled before the path is used: a
+greedy pass drops the waypoints whose neighbours see each other, and an edge kept that fails
+the final criterion is replaced by a local OMPL path between its ends (at most ``_REPAIRS``
+of them, ``REPAIR_BUDGET`` checks each). A path that cannot be settled reruns the query with
+a derived seed and finer OMPL edge checks (``EDGE_RESOLUTIONS``), all within
+``time_limit``. Random shortcuts are checked with the same criterion; shortcutting, greedy
+tries included, is bounded by ``SIMPLIFY_CHECKS`` per query. The dense re-validation at the
+end walks every row of the interpolated path: an edge that already passed the identical test
+(same points, same sweep) has only its end row re-checked, the others are checked in full. A
+path that fails is never returned.
+
+Timing: ``plan_time`` is everything but post-processing, so it includes the OMPL runs that
+repair edges; ``simplify_time`` is settling (without those runs), shortcutting,
+interpolation and the re-validation.
 
 Determinism: each OMPL run reseeds OMPL from the seed (see
 :mod:`tamp_mj.motion.ompl_backend`) and shortcutting draws from
@@ -67,20 +81,24 @@ PLANNERS: tuple[str, ...] = (
 )
 # Kautham's planner names (``omplRRTConnect`` ...) accepted as aliases.
 KAUTHAM_ALIASES: dict[str, str] = {f"ompl{name}": name for name in PLANNERS}
-# Shortcutting budget in validity checks (~10 us each in the kitchen: about 15 ms; sweep checks
-# of accepted shortcuts count too, so paths come out a little longer than with rows only).
+# Shortcutting budget per query in validity checks (~10 us each in the kitchen: about 15 ms),
+# greedy tries while settling and random shortcuts together, their sweep checks included.
 SIMPLIFY_CHECKS = 1500
-# OMPL's edge-check step as a multiple of max_step. 2 saves ~15 % of the planner's checks on
-# the kitchen queries and no query needed a rerun in 80 (3 and 4 made 5-25 % fail 3 runs).
-EDGE_RESOLUTION = 4.0
-# Edge-check step of the local OMPL runs that repair a stretch failing the dense
-# re-validation, as a multiple of max_step; _REPAIRS of them per path at most.
+# OMPL's edge-check step as a multiple of max_step, per run of a query: a run whose path
+# cannot be settled is followed by one with finer checks. On the kitchen benchmark queries
+# (40 seeds x 5) a first run at 4 (0.2 rad, 2 % of the arm space's extent) takes 30-45 %
+# less time than at 2; settling repairs 63 of the 200 paths and 13 queries rerun (at 2:
+# 24 and 4), all 200 succeed. 5 and 6 planned no faster (more repairs), and without the
+# finer reruns narrow goals (a lateral grasp) failed now and then.
+EDGE_RESOLUTIONS = (4.0, 2.0, 2.0)
+# Edge-check step of the local OMPL runs that repair an edge failing the final criterion,
+# as a multiple of max_step; at most _REPAIRS of them per path, each stopped after
+# REPAIR_BUDGET checks (a failed repair costs less than a rerun that starts over) and after
+# REPAIR_TIME_SHARE of the time limit (a safety net: an unreachable end checks nothing).
 REPAIR_RESOLUTION = 2.0
 _REPAIRS = 4
-REPAIR_BUDGET = 1000  # validity checks per repair: a harder one reruns the query instead
-REPAIR_TIME_SHARE = 0.1  # of the time limit, at most, per repair
-# OMPL runs per query, at finer edge checks each time its path could not be repaired.
-EDGE_RESOLUTIONS = (EDGE_RESOLUTION, EDGE_RESOLUTION / 2, EDGE_RESOLUTION / 4)
+REPAIR_BUDGET = 1000
+REPAIR_TIME_SHARE = 0.1
 
 
 class MotionStatus(Enum):
@@ -274,8 +292,8 @@ def plan_motion(
     ``max_step`` bounds every joint's change between returned rows (joint units); every
     returned row has been checked, and so have configurations between rows at which no robot
     point moves more than ``sweep_step`` (m; None: rows only). OMPL itself checks edges
-    every ``EDGE_RESOLUTION * max_step``. ``direct=False`` always runs the planner
-    (benchmarks).
+    every ``EDGE_RESOLUTIONS[0] * max_step`` (see the module docstring). ``direct=False``
+    always runs the planner (benchmarks).
     """
     from tamp_mj.motion import ompl_backend
 
@@ -427,7 +445,8 @@ class _Query:
 
         The pass runs from the goal backwards: the edges that cannot be repaired are almost
         always the goal's (a grasp or place configuration is a narrow spot), and finding
-        that first wastes no work on the rest of a path that is then given up.
+        that first wastes no work on the rest of a path that is then given up. Edges are
+        checked start-to-goal all the same, as :meth:`finish` walks them.
         """
         path = list(waypoints[::-1])
         checked = [False] * (len(path) - 1)  # per edge: known to pass edge_ok
@@ -436,12 +455,12 @@ class _Query:
         while i + 1 < len(path):
             if (self.simplify and i + 2 < len(path)
                     and self.simplified + self.spent() - spent_before < SIMPLIFY_CHECKS
-                    and self.edge_ok(path[i], path[i + 2])):
+                    and self.edge_ok(path[i + 2], path[i])):
                 del path[i + 1]
                 checked[i:i + 2] = [True]
                 continue
             if not checked[i]:
-                if self.edge_ok(path[i], path[i + 1]):
+                if self.edge_ok(path[i + 1], path[i]):
                     checked[i] = True
                 else:
                     repairs += 1
