@@ -283,6 +283,25 @@ def test_edges_that_ompl_checked_too_coarsely_are_repaired_locally(monkeypatch) 
         assert np.sign(a[0]) != np.sign(b[0]) or min(abs(a[0]), abs(b[0])) < 0.04
 
 
+def test_repairs_with_threaded_and_budgeted_planners_finish_without_leaks() -> None:
+    # PRM checks for a solution from a second thread: a Python stop condition there would
+    # deadlock on the GIL; RRT-Connect's repairs do use one, and must not leak it.
+    tests_dir = Path(__file__).resolve().parent
+    code = (
+        f"import sys; sys.path.insert(0, {str(tests_dir)!r}); import test_motion as t\n"
+        "w = t.ThinWallWorld(); a, b = t.config(-0.5, -0.5), t.config(0.5, -0.5)\n"
+        "for planner in ('PRM', 'RRTConnect'):\n"
+        "    for seed in range(6):\n"
+        "        r = t.plan_motion(w, t.BASE, a, b, planner=planner, seed=seed, direct=False)\n"
+        "        print(planner, r.ok)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "leaked" not in out.stderr
+    assert out.stdout.split() == ["PRM", "True"] * 6 + ["RRTConnect", "True"] * 6
+
+
 def test_repair_budget_stops_the_planner() -> None:
     from tamp_mj.motion import ompl_backend
 

@@ -62,6 +62,8 @@ PLANNER_CLASSES: dict[str, str] = {
     "BFMT": "BFMT",
 }
 INFORMED_PLANNERS = frozenset({"BITstar", "SORRTstar"})
+# Planners that evaluate the termination condition from a second thread as well.
+THREADED_PLANNERS = frozenset({"PRM", "PRMstar"})
 
 
 @dataclass(frozen=True, slots=True)
@@ -185,7 +187,9 @@ def solve(
     """Plan from ``start`` to ``goal``; ``resolution`` is the motion-check step in joint units.
 
     ``stop``: polled by the planner as well as the time limit; once it says True the run
-    ends as a timeout (a budget counted in the caller's units, e.g. validity checks).
+    ends as a timeout (a budget counted in the caller's units, e.g. validity checks). Not
+    for :data:`THREADED_PLANNERS`: their second thread would wait for the GIL that the
+    planning thread holds while it joins that thread. They end on the time limit only.
     """
     previous_level = ou.getLogLevel()
     ou.setLogLevel(ou.LOG_NONE)
@@ -217,7 +221,7 @@ def solve(
     # would, for limits of 1 s and more, poll from a helper thread that sleeps in 1 ms
     # steps and is joined at the end: up to 1 ms lost on every query.
     ptc = ob.timedPlannerTerminationCondition(float(time_limit))
-    if stop is not None:
+    if stop is not None and planner not in THREADED_PLANNERS:
         ptc = ob.plannerOrTerminationCondition(ptc, ob.PlannerTerminationCondition(stop))
     status = setup.solve(ptc)
     del ptc
