@@ -32,11 +32,12 @@ depends on margins: a spec compiled with the same margins gives the same model).
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
+from typing import Protocol
 
 import mujoco
 import numpy as np
@@ -83,6 +84,12 @@ _AFFINITY = {
 }
 _ROBOT = (_ARM, _BODY)
 _SURROUNDINGS = (_STATIC, _FLOOR, _OBJECT)  # what the clearances are kept from
+
+
+class Indexable(Protocol):
+    """Values by position: a sequence, an array, an OMPL real-vector state."""
+
+    def __getitem__(self, k: int, /) -> float: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -505,11 +512,44 @@ class World:
         d.qpos[self._qsel] = q
         mujoco.mj_kinematics(self.model, d)
         mujoco.mj_collision(self.model, d)
-        if d.ncon == 0:
-            return True
+        return d.ncon == 0 or self._contacts_allowed()
+
+    def _contacts_allowed(self) -> bool:
+        """Whether every contact just found is farther than its pair's limit."""
         if not (self._filter_carrying if self._attached else self._filter_free):
             return False  # every contact found is closer than its pair's limit
-        return not self._blocking_contacts(d).size
+        return not self._blocking_contacts(self._data).size
+
+    def partial_checker(
+        self, q_ref: np.ndarray, lead: Sequence[int],
+        follow: Sequence[tuple[int, float, Sequence[tuple[int, float]]]] = (),
+    ) -> Callable[[Indexable], bool]:
+        """:meth:`is_valid` of ``q_ref`` with some joints changed, as a function of their
+        values: ``x[k]`` sets joint ``lead[k]`` (indices into q), and each follower
+        ``(joint, offset, ((k, ratio), ...))`` is set to ``offset + sum(ratio * x[k])``.
+        ``x`` need only be indexable (an OMPL state will do): a planner's inner loop then
+        writes MuJoCo's qpos directly and builds no array, which saves about a fifth of a
+        check's time."""
+        model, data = self.model, self._data
+        qpos, kinematics, collision = data.qpos, mujoco.mj_kinematics, mujoco.mj_collision
+        adr = self.robot.qpos_adr
+        lead_adr = list(enumerate(int(adr[i]) for i in lead))
+        follow_adr = [(int(adr[j]), float(offset), tuple((int(k), float(r)) for k, r in terms))
+                      for j, offset, terms in follow]
+        q_ref = np.asarray(q_ref, dtype=float).copy()
+        rows, contacts_allowed = self._qsel, self._contacts_allowed
+
+        def is_valid(x: Indexable) -> bool:
+            qpos[rows] = q_ref
+            for k, a in lead_adr:
+                qpos[a] = x[k]
+            for a, offset, terms in follow_adr:
+                qpos[a] = offset + sum(ratio * x[k] for k, ratio in terms)
+            kinematics(model, data)
+            collision(model, data)
+            return data.ncon == 0 or contacts_allowed()
+
+        return is_valid
 
     def _blocking_contacts(self, d: mujoco.MjData) -> np.ndarray:
         """Indices of contacts closer than their pair's limit (see :meth:`set_clearance`)."""

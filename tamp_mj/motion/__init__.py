@@ -59,9 +59,11 @@ from tamp_mj.motion import path as paths
 from tamp_mj.motion import sweep
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from tamp_mj.controls import ControlSet
     from tamp_mj.motion import ompl_backend
-    from tamp_mj.world import World
+    from tamp_mj.world import Indexable, World
 
 # Kept in step with ompl_backend.PLANNER_CLASSES (that module is imported lazily). Not here:
 # LazyPRM (not in the ompl 2.0.1 bindings), AORRTC (anytime: always runs to the time limit).
@@ -333,6 +335,26 @@ class _Query:
         self.checks += 1
         return bool(self.world.is_valid(self.chart.to_q(x)))
 
+    def state_checker(self) -> Callable[[Indexable], bool]:
+        """is_valid_x for OMPL's inner loop, on anything indexable by planning dimension:
+        the world's partial checker when it has one (no array built per state)."""
+        chart = self.chart
+        make = getattr(self.world, "partial_checker", None)
+        if make is None:
+            dims = builtins.range(len(chart.lead))
+            return lambda x: self.is_valid_x(np.array([x[k] for k in dims]))
+        follow = [(int(j), float(chart.offset[j]),
+                   [(int(k), float(chart.mix[j, k]))
+                    for k in np.flatnonzero(np.abs(chart.mix[j]) > 1e-12)])
+                  for j in chart.followers]
+        valid = make(chart.q_ref, [int(i) for i in chart.lead], follow)
+
+        def counted(x: Indexable) -> bool:
+            self.checks += 1
+            return valid(x)
+
+        return counted
+
     def refine(self, xs: np.ndarray) -> np.ndarray:
         """The sweep's planning points between consecutive planning points ``xs``."""
         if self.points is None or self.sweep_step is None:
@@ -421,7 +443,8 @@ class _Query:
         chart = self.chart
         return ompl_backend.solve(
             lower=chart.lower, upper=chart.upper, wrapped=chart.wrapped, start=a, goal=b,
-            is_valid=self.is_valid_x, resolution=factor * self.max_step, planner=self.planner,
+            is_valid=self.state_checker(), resolution=factor * self.max_step,
+            planner=self.planner,
             time_limit=remaining, range_=self.range, seed=seed, stop=stop,
         )
 

@@ -45,6 +45,7 @@ from ompl import util as ou
 
 ou.setLogLevel(ou.LOG_NONE)
 
+
 # Planners that stop at their first exact solution when the cost threshold is infinite.
 # Informed planners need a space with an informed sampler (real vector or SE2).
 PLANNER_CLASSES: dict[str, str] = {
@@ -176,7 +177,7 @@ def solve(
     wrapped: np.ndarray,
     start: np.ndarray,
     goal: np.ndarray,
-    is_valid: Callable[[np.ndarray], bool],
+    is_valid: Callable[[ob.State | np.ndarray], bool],
     resolution: float,
     planner: str,
     time_limit: float,
@@ -185,6 +186,10 @@ def solve(
     stop: Callable[[], bool] | None = None,
 ) -> BackendResult:
     """Plan from ``start`` to ``goal``; ``resolution`` is the motion-check step in joint units.
+
+    ``is_valid(x)``: ``x[k]`` is planning coordinate k. On a real-vector space ``x`` is the
+    OMPL state itself (no array is built in the planner's inner loop): read it during the
+    call, never keep it. Otherwise it is an array. It must return a bool.
 
     ``stop``: polled by the planner as well as the time limit; once it says True the run
     ends as a timeout (a budget counted in the caller's units, e.g. validity checks). Not
@@ -200,8 +205,12 @@ def solve(
     space = _Space(lower, upper, wrapped)
     read = space.read
 
-    def checker(state: ob.State) -> bool:
-        return bool(is_valid(read(state)))
+    checker: Callable[[ob.State], bool]
+    if space.kind == "vector":  # the state indexes like the array: passed as it is
+        checker = is_valid
+    else:
+        def checker(state: ob.State) -> bool:
+            return is_valid(read(state))
 
     setup = og.SimpleSetup(space.space)
     setup.setStateValidityChecker(checker)

@@ -109,7 +109,8 @@ def shortcut(
     validity checks) or after ``max_attempts``, so the result depends on the seed only;
     ``time_budget`` is a safety stop that only a heavily loaded machine reaches (and only
     then can two runs differ). A shortcut is taken when both new waypoints pass
-    ``point_ok`` and the edge between them passes ``edge_ok`` (ends excluded).
+    ``point_ok`` and the new edges (between them, and the pieces of the edges they cut)
+    pass ``edge_ok``: the path's edges stay checked at one criterion.
     """
     path = np.array(waypoints, dtype=float)
     deadline = time.perf_counter() + time_budget
@@ -125,7 +126,9 @@ def shortcut(
             continue
         p0 = _point_on(path, cum, k0, s0, wrapped)
         p1 = _point_on(path, cum, k1, s1, wrapped)
-        if point_ok(p0) and point_ok(p1) and edge_ok(p0, p1):
+        # the pieces left of the edges p0 and p1 cut are new edges too: check them last
+        if (point_ok(p0) and point_ok(p1) and edge_ok(p0, p1)
+                and edge_ok(path[k0], p0) and edge_ok(p1, path[k1 + 1])):
             path = _drop_duplicates(
                 np.concatenate([path[: k0 + 1], [p0, p1], path[k1 + 1 :]]), wrapped
             )
