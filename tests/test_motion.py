@@ -336,14 +336,14 @@ def test_shortcut_straightens_within_its_budget() -> None:
 
     zigzag = np.array([[0.0, 0.0], [0.2, 1.0], [0.4, -1.0], [0.6, 1.0], [0.8, -1.0], [1.0, 0.0]])
     wrapped = np.zeros(2, dtype=bool)
-    free = shortcut(zigzag, wrapped, lambda a, b: True, lambda p: True,
+    free = shortcut(zigzag, 0.05, wrapped, lambda a, b: True, lambda p: True,
                     np.random.default_rng(0), exhausted=lambda: False)
     assert length(free, wrapped) < 0.8 * length(zigzag, wrapped)
     assert np.array_equal(free[0], zigzag[0]) and np.array_equal(free[-1], zigzag[-1])
-    spent = shortcut(zigzag, wrapped, lambda a, b: True, lambda p: True,
+    spent = shortcut(zigzag, 0.05, wrapped, lambda a, b: True, lambda p: True,
                      np.random.default_rng(0), exhausted=lambda: True)
     assert np.array_equal(spent, zigzag)
-    walled = shortcut(zigzag, wrapped, lambda a, b: False, lambda p: True,
+    walled = shortcut(zigzag, 0.05, wrapped, lambda a, b: False, lambda p: True,
                       np.random.default_rng(0), exhausted=lambda: False)
     assert length(walled, wrapped) == pytest.approx(length(zigzag, wrapped))
 

@@ -508,7 +508,7 @@ class _Query:
         if self.simplify and len(waypoints) > 2:
             spent = self.spent()
             waypoints = paths.shortcut(
-                waypoints, self.chart.wrapped, self.edge_ok, self.is_valid_x,
+                waypoints, self.max_step, self.chart.wrapped, self.edge_ok, self.is_valid_x,
                 np.random.default_rng(seed),
                 exhausted=lambda: self.simplified + self.spent() - spent >= SIMPLIFY_CHECKS,
             )

@@ -93,6 +93,7 @@ def length(waypoints: np.ndarray, wrapped: np.ndarray) -> float:
 
 def shortcut(
     waypoints: np.ndarray,
+    step: float,
     wrapped: np.ndarray,
     edge_ok: Edge,
     point_ok: Validity,
@@ -109,8 +110,9 @@ def shortcut(
     validity checks) or after ``max_attempts``, so the result depends on the seed only;
     ``time_budget`` is a safety stop that only a heavily loaded machine reaches (and only
     then can two runs differ). A shortcut is taken when both new waypoints pass
-    ``point_ok`` and the new edges (between them, and the pieces of the edges they cut)
-    pass ``edge_ok``: the path's edges stay checked at one criterion.
+    ``point_ok`` and the edge between them passes ``edge_ok``. The new waypoints are points
+    of the edges they cut as :func:`segment` divides them by ``step``, so what is left of
+    those edges is divided at the same points (checked ones, if the edge was).
     """
     path = np.array(waypoints, dtype=float)
     deadline = time.perf_counter() + time_budget
@@ -124,21 +126,24 @@ def shortcut(
         k1 = int(np.searchsorted(cum, s1, side="right")) - 1
         if k1 - k0 < 1:
             continue
-        p0 = _point_on(path, cum, k0, s0, wrapped)
-        p1 = _point_on(path, cum, k1, s1, wrapped)
-        # the pieces left of the edges p0 and p1 cut are new edges too: check them last
-        if (point_ok(p0) and point_ok(p1) and edge_ok(p0, p1)
-                and edge_ok(path[k0], p0) and edge_ok(p1, path[k1 + 1])):
+        p0 = _point_on(path, cum, k0, s0, step, wrapped)
+        p1 = _point_on(path, cum, k1, s1, step, wrapped)
+        if point_ok(p0) and point_ok(p1) and edge_ok(p0, p1):
             path = _drop_duplicates(
                 np.concatenate([path[: k0 + 1], [p0, p1], path[k1 + 1 :]]), wrapped
             )
     return path
 
 
-def _point_on(path: np.ndarray, cum: np.ndarray, k: int, s: float, wrapped: np.ndarray):
+def _point_on(path: np.ndarray, cum: np.ndarray, k: int, s: float, step: float,
+              wrapped: np.ndarray) -> np.ndarray:
+    """The point of edge k nearest to arc length ``s`` among those :func:`segment` puts
+    on it."""
     seg = cum[k + 1] - cum[k]
     t = 0.0 if seg <= 0 else (s - cum[k]) / seg
-    return path[k] + t * difference(path[k], path[k + 1], wrapped)
+    d = difference(path[k], path[k + 1], wrapped)
+    n = max(1, int(np.ceil(float(np.max(np.abs(d), initial=0.0)) / step - 1e-9)))
+    return path[k] + (round(t * n) / n) * d
 
 
 def _drop_duplicates(path: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
