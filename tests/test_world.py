@@ -105,6 +105,41 @@ def test_is_valid_agrees_with_a_full_contact_scan(world: World) -> None:
     assert 0.2 < np.mean(outcomes) < 0.8  # both kinds of state were exercised
 
 
+class _StateLike:
+    """Indexable only, as an OMPL state is: no len, no buffer."""
+
+    def __init__(self, values: np.ndarray) -> None:
+        self._values = [float(v) for v in values]
+
+    def __getitem__(self, k: int) -> float:
+        return self._values[k]
+
+
+@pytest.mark.parametrize("carrying", [False, True])
+def test_partial_checker_agrees_with_is_valid(world: World, carrying: bool) -> None:
+    q_ref = _q(COUNTER_A, TOP_GRASP)
+    if carrying:
+        world.set_config(q_ref)
+        world.attach("cokecan_2")
+    lead = list(range(3, 12))  # torso, arm, left finger; the right finger follows it
+    right = ROBOT_JOINTS.index("gripper_right_finger_joint")
+    valid = world.partial_checker(q_ref, lead, [(right, 0.0, [(8, 1.0)])])
+    rng = np.random.default_rng(3)
+    lo, hi = world.robot.lower[lead], world.robot.upper[lead]
+    outcomes = []
+    for _ in range(300):
+        x = q_ref[lead] + rng.normal(0.0, 0.4, len(lead))
+        x = np.clip(x, lo, hi)
+        q = q_ref.copy()
+        q[lead] = x
+        q[right] = x[8]
+        world.is_valid(_q(COUNTER_B, HOME_ARM))  # something else used the planning data
+        outcome = valid(_StateLike(x))
+        assert outcome == world.is_valid(q)
+        outcomes.append(outcome)
+    assert 0.1 < np.mean(outcomes) < 0.9
+
+
 def test_attached_object_follows_collides_and_is_released_where_carried(world: World) -> None:
     q = _q(COUNTER_A, TOP_GRASP)
     world.set_config(q)
