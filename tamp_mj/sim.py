@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
 from contextlib import ExitStack
@@ -699,8 +700,10 @@ class _Film:
             Renderer(model, width=width, height=height, camera=camera))
         self.fps = fps
         self.writer = stack.enter_context(VideoWriter(video, fps=fps)) if video else None
+        # a log file gets a line a second, not one per redraw of an interactive bar
         self.bar = stack.enter_context(tqdm(desc="rendering", unit="frame", leave=False,
-                                            disable=self.writer is None))
+                                            disable=self.writer is None,
+                                            mininterval=0.1 if sys.stderr.isatty() else 1.0))
         self.keyframes: list[np.ndarray] | None = [] if keyframes else None
         self.labels: list[str] = []
 
@@ -709,6 +712,8 @@ class _Film:
         if self.writer is not None and data.time * self.fps + 1e-6 >= self.writer.frames:
             self.writer.append(self.renderer.render(data))
             self.bar.update()
+            if self.bar.total is not None and self.bar.n > self.bar.total:
+                self.bar.total = self.bar.n  # the replay settles longer than estimated
 
     def keyframe(self, data: mujoco.MjData, label: str) -> None:
         if self.keyframes is not None:
