@@ -32,26 +32,26 @@ class Instance:
         return self.failure is None
 
 
-def _config(name: str) -> Path:
-    return KITCHEN_CONFIGS / f"tampconfig_{name}.xml"
+def _shipped(name: str, description: str, failure: str | None = None) -> Instance:
+    return Instance(name, KITCHEN_CONFIGS / f"tampconfig_{name}.xml", description, failure)
 
 
 INSTANCES: tuple[Instance, ...] = (
-    Instance("redcan", _config("redcan"),
+    _shipped("redcan",
              "the paper's task: red can from counter A to counter B with the top grasp"),
-    Instance("twocans", _config("twocans"),
+    _shipped("twocans",
              "both cans to counter B: two picks and places, the robot comes back (7 steps)"),
-    Instance("redcan_blocked", _config("redcan_blocked"),
+    _shipped("redcan_blocked",
              "a glass blocks the lateral grasp: the ordered candidates fall back to the top one"),
-    Instance("redcan_region", _config("redcan_region"),
+    _shipped("redcan_region",
              "place pose sampled in a Poseregion on counter B (IK per sample)"),
-    Instance("redcan_pose", _config("redcan_pose"),
+    _shipped("redcan_pose",
              "no grasp configurations: pick by the object's Pose (IK grasps), place by Pose"),
-    Instance("glass", _config("glass"),
+    _shipped("glass",
              "a wine glass held by its stem (Grasptransf + IK) instead of a can"),
-    Instance("greycan_detour", _config("greycan_detour"),
+    _shipped("greycan_detour",
              "grey can out of reach from the start: backtracking goes round to another side"),
-    Instance("redcan_fridge", _config("redcan_fridge"),
+    _shipped("redcan_fridge",
              "place pose on top of the fridge, out of reach: geometrically infeasible",
              failure="(place Tiago redcan counterB) failed: no feasible place configuration"),
 )

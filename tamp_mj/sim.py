@@ -32,26 +32,27 @@ from tamp_mj.taskfile import Segment, TaskPlan
 if TYPE_CHECKING:
     import mujoco
 
-#: Default joint speed limits (rad/s or m/s), deliberately below the hardware's: PAL's
-#: tiago_description arm.urdf.xacro gives arm_1..4 2.7, 3.66, 4.58, 4.58 rad/s and the torso
-#: 0.07 m/s; the base's wheel velocity range +-5 rad/s (tiago_facts.md §3) times the wheel
-#: radius 0.0985 m (§5) is ~0.49 m/s.
+# Default joint limits per joint group: (speed in rad/s or m/s, acceleration in rad/s² or
+# m/s²). Speeds are deliberately below the hardware's: PAL's tiago_description
+# arm.urdf.xacro gives arm_1..4 2.7, 3.66, 4.58, 4.58 rad/s and the torso 0.07 m/s; the
+# base's wheel velocity range +-5 rad/s (tiago_facts.md §3) times the wheel radius 0.0985 m
+# (§5) is ~0.49 m/s. Accelerations are our choice, smooth enough that the position actuators
+# track within a few mrad.
+_JOINT_LIMITS: tuple[tuple[tuple[str, ...], float, float], ...] = (
+    (("base_x", "base_y"), 0.4, 0.5),
+    (("base_yaw",), 0.8, 1.0),
+    (("torso_lift_joint",), 0.07, 0.2),
+    (("arm_1_joint", "arm_2_joint", "arm_3_joint", "arm_4_joint"), 1.0, 2.0),
+    (("arm_5_joint", "arm_6_joint", "arm_7_joint"), 1.5, 3.0),
+    (("gripper_left_finger_joint", "gripper_right_finger_joint"), 0.05, 0.5),
+    (("head_1_joint", "head_2_joint"), 1.0, 2.0),
+)
+#: Default joint speed limits (rad/s or m/s).
 DEFAULT_MAX_VELOCITY: Mapping[str, float] = {
-    "base_x": 0.4, "base_y": 0.4, "base_yaw": 0.8, "torso_lift_joint": 0.07,
-    "arm_1_joint": 1.0, "arm_2_joint": 1.0, "arm_3_joint": 1.0, "arm_4_joint": 1.0,
-    "arm_5_joint": 1.5, "arm_6_joint": 1.5, "arm_7_joint": 1.5,
-    "gripper_left_finger_joint": 0.05, "gripper_right_finger_joint": 0.05,
-    "head_1_joint": 1.0, "head_2_joint": 1.0,
-}
-#: Default joint acceleration limits (rad/s² or m/s²): our choice, smooth enough that the
-#: position actuators track within a few mrad.
+    joint: speed for joints, speed, _ in _JOINT_LIMITS for joint in joints}
+#: Default joint acceleration limits (rad/s² or m/s²).
 DEFAULT_MAX_ACCELERATION: Mapping[str, float] = {
-    "base_x": 0.5, "base_y": 0.5, "base_yaw": 1.0, "torso_lift_joint": 0.2,
-    "arm_1_joint": 2.0, "arm_2_joint": 2.0, "arm_3_joint": 2.0, "arm_4_joint": 2.0,
-    "arm_5_joint": 3.0, "arm_6_joint": 3.0, "arm_7_joint": 3.0,
-    "gripper_left_finger_joint": 0.5, "gripper_right_finger_joint": 0.5,
-    "head_1_joint": 2.0, "head_2_joint": 2.0,
-}
+    joint: acceleration for joints, _, acceleration in _JOINT_LIMITS for joint in joints}
 _FINGERS = (11, 12)  # indices of the finger joints in the configuration
 
 

@@ -159,19 +159,56 @@ def test_template_pddl_tag_explains_the_fix(tmp_path: Path) -> None:
     assert "<pddldomain" in str(exc.value)
 
 
+# ---- one edit, one problem at its line ----------------------------------------------------
+
+# (id, text replaced, replacement, what the problem says, text on its line, its element
+#  (None: not checked), more it must say)
+ONE_EDIT = [
+    ("bad number", "<Conf>0.475 0.550 0.500</Conf>", "<Conf>0.475 x 0.500</Conf>",
+     "expected numbers", "0.475 x", "Conf", ""),
+    ("pose of wrong length", "1.17 -0.40 0.902 0 0 0 1", "1.17 -0.40 0.902 0 0 1",
+     "expected 7 numbers, got 6", "1.17 -0.40", "Object", ""),
+    ("missing symbol attribute", ' region_to="counterB"', "",
+     "needs the attributes", "<Move ", None, "region_to="),
+    ("unknown action element", "<Actions>", '<Actions>\n    <Push robot="Tiago"/>',
+     "no PDDL action 'push'", "<Push", None, "move, pick, place"),
+    ("unknown PDDL symbol", 'object="redcan" region="counterB">',
+     'object="redcan" region="counterC">', "'counterC'", 'region="counterC"', None,
+     "counterA, counterB, redcan, Tiago"),
+    ("symbol of wrong type", 'object="redcan" region="counterB">',
+     'object="counterA" region="counterB">', "is a location", 'object="counterA"', None, ""),
+    ("unknown robot symbol", '<Robot name="Tiago"', '<Robot name="Pepper"',
+     "robot 'Pepper'", "Pepper", "Robot", ""),
+    ("unknown scene object", "<Obj>cokecan_2</Obj>", "<Obj>cokecan_9</Obj>",
+     "cokecan_9", "cokecan_9", "Obj", "cokecan_1, cokecan_2, glass_1, glass_2"),
+    ("unknown link", "<Link>arm_7_link</Link>", "<Link>arm_9_link</Link>",
+     "unknown link", "arm_9_link", "Link", "arm_7_link"),
+    ("link index out of range", "<Link>arm_7_link</Link>", "<Link>14</Link>",
+     "link index 14 out of range", "<Link>14", None, ""),
+    ("unknown scene robot", "<Rob>tiago</Rob>", "<Rob>pr2</Rob>",
+     "unknown robot 'pr2'", "pr2", "Rob", ""),
+    ("vector length against the control set", "<Conf>0.475 0.550 0.500</Conf>",
+     "<Conf>0.475 0.550</Conf>", "2 values", "<Conf>0.475 0.550<", "Conf", "has 3 controls"),
+    ("control outside [0, 1]", "0.700 0.300 0.250</Robot>", "0.700 1.300 0.250</Robot>",
+     "[0, 1]", "1.300", "Robot", ""),
+    ("missing control file", f"<Cont>{ASSETS_DIR}/tiago_kitchen/controls/tiago_base.cntr",
+     "<Cont>controls/missing.cntr", "control file not found", "missing.cntr", "Cont", ""),
+]
+
+
+@pytest.mark.parametrize(("old", "new", "says", "marker", "element", "also"),
+                         [row[1:] for row in ONE_EDIT], ids=[row[0] for row in ONE_EDIT])
+def test_one_edit_gives_one_positioned_problem(tmp_path: Path, old: str, new: str, says: str,
+                                               marker: str, element: str | None,
+                                               also: str) -> None:
+    path, text = mutate(tmp_path, old, new)
+    err = only(problems_of(path), says)
+    assert (err.path, err.line) == (str(path), line_of(text, marker))
+    assert element is None or err.element == element
+    assert also in str(err)
+
+
 # ---- structural problems (reader) -------------------------------------------------------
-
-
-def test_bad_number(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "<Conf>0.475 0.550 0.500</Conf>", "<Conf>0.475 x 0.500</Conf>")
-    err = only(problems_of(path), "expected numbers")
-    assert (err.path, err.line, err.element) == (str(path), line_of(text, "0.475 x"), "Conf")
-
-
-def test_pose_of_wrong_length(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "1.17 -0.40 0.902 0 0 0 1", "1.17 -0.40 0.902 0 0 1")
-    err = only(problems_of(path), "expected 7 numbers, got 6")
-    assert (err.line, err.element) == (line_of(text, "1.17 -0.40"), "Object")
 
 
 def test_unknown_child_element_lists_valid(tmp_path: Path) -> None:
@@ -180,12 +217,6 @@ def test_unknown_child_element_lists_valid(tmp_path: Path) -> None:
     path = write(tmp_path, text)
     err = only(problems_of(path), "unknown element")
     assert err.line == line_of(text, "<Graspcnf") and "Graspconf" in str(err)
-
-
-def test_missing_symbol_attribute(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, ' region_to="counterB"', "")
-    err = only(problems_of(path), "needs the attributes")
-    assert err.line == line_of(text, "<Move ") and "region_to=" in str(err)
 
 
 def test_mixed_dialect_needs_explicit_orientation(tmp_path: Path) -> None:
@@ -223,33 +254,6 @@ def test_pddl_syntax_error_points_into_the_pddl_file(tmp_path: Path) -> None:
     assert err.path == str(bad) and err.line == line_of(bad.read_text(), "(in redcan")
 
 
-def test_unknown_action_element(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "<Actions>", '<Actions>\n    <Push robot="Tiago"/>')
-    err = only(problems_of(path), "no PDDL action 'push'")
-    assert err.line == line_of(text, "<Push") and "move, pick, place" in str(err)
-
-
-def test_unknown_pddl_symbol(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, 'object="redcan" region="counterB">',
-                        'object="redcan" region="counterC">')
-    err = only(problems_of(path), "'counterC'")
-    assert err.line == line_of(text, 'region="counterC"')
-    assert "counterA, counterB, redcan, Tiago" in str(err)
-
-
-def test_symbol_of_wrong_type(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, 'object="redcan" region="counterB">',
-                        'object="counterA" region="counterB">')
-    err = only(problems_of(path), "is a location")
-    assert err.line == line_of(text, 'object="counterA"')
-
-
-def test_unknown_robot_symbol(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, '<Robot name="Tiago"', '<Robot name="Pepper"')
-    err = only(problems_of(path), "robot 'Pepper'")
-    assert (err.line, err.element) == (line_of(text, "Pepper"), "Robot")
-
-
 def test_ground_action_without_element(tmp_path: Path) -> None:
     text = redcan_text()
     start = text.index('    <Pick robot="Tiago" object="redcan" region="counterB">')
@@ -281,58 +285,12 @@ def test_scene_is_a_kautham_problem(tmp_path: Path) -> None:
     assert '<scene name="scene.xml"/>' in str(err)
 
 
-def test_unknown_scene_object(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "<Obj>cokecan_2</Obj>", "<Obj>cokecan_9</Obj>")
-    err = only(problems_of(path), "cokecan_9")
-    assert (err.line, err.element) == (line_of(text, "cokecan_9"), "Obj")
-    assert "cokecan_1, cokecan_2, glass_1, glass_2" in str(err)
-
-
-def test_unknown_link(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "<Link>arm_7_link</Link>", "<Link>arm_9_link</Link>")
-    err = only(problems_of(path), "unknown link")
-    assert (err.line, err.element) == (line_of(text, "arm_9_link"), "Link")
-    assert "arm_7_link" in str(err)
-
-
-def test_link_index_out_of_range(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "<Link>arm_7_link</Link>", "<Link>14</Link>")
-    err = only(problems_of(path), "link index 14 out of range")
-    assert err.line == line_of(text, "<Link>14")
-
-
 def test_link_that_cannot_carry(tmp_path: Path) -> None:
     path, text = mutate(tmp_path, "<Link>arm_7_link</Link>", "<Link>8</Link>")
     assert problems_of(path) == []  # index 8 is arm_7_link
     path, text = mutate(tmp_path, "<Link>arm_7_link</Link>", "<Link>head_2_link</Link>")
     err = only(problems_of(path), "cannot carry")
     assert err.line == line_of(text, "head_2_link")
-
-
-def test_unknown_scene_robot(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "<Rob>tiago</Rob>", "<Rob>pr2</Rob>")
-    err = only(problems_of(path), "unknown robot 'pr2'")
-    assert (err.line, err.element) == (line_of(text, "pr2"), "Rob")
-
-
-def test_vector_length_against_control_set(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "<Conf>0.475 0.550 0.500</Conf>", "<Conf>0.475 0.550</Conf>")
-    err = only(problems_of(path), "2 values")
-    assert (err.line, err.element) == (line_of(text, "<Conf>0.475 0.550<"), "Conf")
-    assert "has 3 controls" in str(err)
-
-
-def test_control_outside_unit_interval(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, "0.700 0.300 0.250</Robot>", "0.700 1.300 0.250</Robot>")
-    err = only(problems_of(path), "[0, 1]")
-    assert (err.line, err.element) == (line_of(text, "1.300"), "Robot")
-
-
-def test_missing_control_file(tmp_path: Path) -> None:
-    path, text = mutate(tmp_path, f"<Cont>{ASSETS_DIR}/tiago_kitchen/controls/tiago_base.cntr",
-                        "<Cont>controls/missing.cntr")
-    err = only(problems_of(path), "control file not found")
-    assert (err.line, err.element) == (line_of(text, "missing.cntr"), "Cont")
 
 
 def test_bad_control_file_is_positioned_in_the_cntr(tmp_path: Path) -> None:

@@ -14,7 +14,7 @@ from __future__ import annotations
 import heapq
 import time
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 from tamp_mj.errors import TampError
@@ -59,14 +59,28 @@ def _path(parent: dict[State, tuple[State, int] | None], s: State) -> list[int]:
     return ops
 
 
+def _new_successors(task: Task, s: State, ops: list[int],
+                    parent: dict[State, tuple[State, int] | None],
+                    stats: SearchStats) -> Iterator[tuple[int, State]]:
+    """(action, successor) for the successors of ``s`` by ``ops`` not seen before; each is
+    recorded in ``parent`` (and counted) as it is yielded."""
+    delete, add = task.delete, task.add
+    for o in ops:
+        nxt = (s - delete[o]) | add[o]
+        if nxt in parent:
+            continue
+        parent[nxt] = (s, o)
+        stats.generated += 1
+        yield o, nxt
+
+
 def enforced_hill_climbing(task: Task, evaluate: Callable[..., Evaluation],
                            deadline: Deadline, stats: SearchStats,
                            plateau_limit: int | None = None) -> list[int] | None:
     """FF's EHC; None when a plateau search through helpful actions finds no better state,
     or (unlike FF) evaluates more than ``plateau_limit`` states without finding one: such
     long plateaus are where the complete search is usually faster."""
-    delete, add = task.delete, task.add
-    goal = task.goal
+    add, goal = task.add, task.goal
     s = task.init
     cache: dict[State, tuple[int, list[int]]] = {}
     h, helpful, _ = evaluate(s)
@@ -84,12 +98,7 @@ def enforced_hill_climbing(task: Task, evaluate: Callable[..., Evaluation],
                 return None
             cur, cur_helpful = queue.popleft()
             stats.expanded += 1
-            for o in cur_helpful:
-                nxt = (cur - delete[o]) | add[o]
-                if nxt in parent:
-                    continue
-                parent[nxt] = (cur, o)
-                stats.generated += 1
+            for o, nxt in _new_successors(task, cur, cur_helpful, parent, stats):
                 # the goals this step newly achieves (FF's added-goal deletion); the
                 # verdict depends on them, so only evaluations without any are cached
                 achieved = (goal & add[o]) - cur
@@ -122,7 +131,6 @@ def best_first(task: Task, evaluate: Callable[..., Evaluation], deadline: Deadli
     their parent (Fast Downward's preferred-operator queue).  Every state is in the first,
     so the search stays complete; the second keeps FF's guidance when EHC has failed.
     """
-    delete, add = task.delete, task.add
     h, helpful, applicable = evaluate(task.init)
     stats.evaluated += 1
     if h >= INF:
@@ -146,12 +154,7 @@ def best_first(task: Task, evaluate: Callable[..., Evaluation], deadline: Deadli
         stats.expanded += 1
         ng = g + 1
         ops, preferred = entry
-        for o in ops:
-            nxt = (s - delete[o]) | add[o]
-            if nxt in parent:
-                continue
-            parent[nxt] = (s, o)
-            stats.generated += 1
+        for o, nxt in _new_successors(task, s, ops, parent, stats):
             deadline.check()
             hn, hh, app = evaluate(nxt)
             stats.evaluated += 1
