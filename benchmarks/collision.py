@@ -2,8 +2,10 @@
 
 Two state sets on the shipped kitchen: random torso + arm states with the base at counter A
 (the pick/place motions) and random base poses (x, y, yaw over the whole kitchen, arm at
-home). The bare loop writes qpos and calls ``mj_kinematics`` + ``mj_collision`` on the same
-planning model, i.e. the floor any Python API over MuJoCo has. Target (issue 4): >= 80,000
+home). The bare loop writes qpos (a numpy slice assignment, as a plain script would) and
+calls ``mj_kinematics`` + ``mj_collision`` on the same planning model: MuJoCo's own work per
+check plus the least Python around it (``World.is_valid`` writes the row through a typed
+memoryview, 0.4 us cheaper, so it may run above 1.00x the loop). Target (issue 4): >= 80,000
 arm checks/s through the API, API overhead under 40 %. Best of ``--repeats`` interleaved
 runs (the machine is shared, so single runs are noisy); rates are CPU-time rates.
 

@@ -10,8 +10,10 @@ honest planner runs; the table says which queries the shortcut alone would solve
 
 Targets, RRT-Connect: 100 % success within 5 s, median planning time <= 5 ms (arm queries,
 issue 18) and <= 20 ms (base), post-processing <= 50 ms per query (issue 5). ``plan chk`` is
-the median of the checks made in the planning stages (end checks, OMPL runs, repairs: what
-the planning time pays for), ``us/chk`` the median planning time per such check.
+the median of the checks made in the planning stages (end checks, end legs, OMPL runs,
+repairs: what the planning time pays for), ``us/chk`` the median planning time per such
+check. Ends next to contact (the grasp goals, the transfer's start with the can on the
+counter) are joined by straight legs that OMPL plans to (:mod:`tamp_mj.motion.legs`).
 
 Also writes one OMPL benchmark log per query and turns them into a Planner Arena database
 with the ``ompl_benchmark_statistics`` script of the ompl wheel.

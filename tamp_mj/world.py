@@ -49,7 +49,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
-from typing import Protocol
+from typing import Any, Protocol
 
 import mujoco
 import numpy as np
@@ -168,8 +168,14 @@ class World:
         adr = self.robot.qpos_adr
         contiguous = bool(np.all(np.diff(adr) == 1))
         self._qsel: slice | np.ndarray = slice(int(adr[0]), int(adr[-1]) + 1) if contiguous else adr
+        # qpos as typed memory: writing a robot row through it costs a fifth of numpy's
+        # slice assignment (0.1 against 0.5 us, 5 % of a check); None: no contiguous block
+        self._qpos_cells = memoryview(self._data.qpos).cast("B").cast("d")
+        self._qspan = self._qsel if isinstance(self._qsel, slice) else None
         self._attached: dict[str, Attachment] = {}
         self.attached: Mapping[str, Attachment] = MappingProxyType(self._attached)
+        self._margins: dict[tuple[float, float],
+                            tuple[np.ndarray, np.ndarray, np.ndarray, bool, bool]] = {}
         self.set_clearance(clearance, carried_clearance)
 
         key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "home")
@@ -213,26 +219,43 @@ class World:
         carried object against the robot use contact distance."""
         if not (clearance >= 0.0 and carried_clearance >= 0.0):
             raise ModelError(f"clearances must be >= 0, got {clearance}, {carried_clearance}")
+        key = (float(clearance), float(carried_clearance))
+        margins = self._margins.get(key)
+        if margins is None:
+            if len(self._margins) >= 16:
+                self._margins.clear()
+            margins = self._margins[key] = self._clearance_margins(*key)
+        m = self.model
+        geom_margin, body_margin, self._limit, self._filter_free, self._filter_carrying = margins
+        m.geom_margin[:] = geom_margin
+        m.body_margin[:] = body_margin  # the compile-time cache the midphase prunes with
+        self._clearance, self._carried_clearance = key
+
+    def _clearance_margins(self, clearance: float, carried_clearance: float
+                           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, bool]:
+        """:meth:`set_clearance`'s (geom margins, body margins, contact distance limit per
+        OR of a pair's groups, whether contacts need filtering without and with an attached
+        object), kept per pair of clearances: motion queries switch between a few of them
+        (``keeping``) many times per solve."""
         m = self.model
         margin = max(clearance, carried_clearance)
-        m.geom_margin[:] = np.where(self._surroundings, margin, 0.0)
-        m.body_margin[:] = 0.0  # the compile-time cache the midphase prunes with
-        np.maximum.at(m.body_margin, m.geom_bodyid, m.geom_margin)
+        geom_margin = np.where(self._surroundings, margin, 0.0)
+        body_margin = np.zeros(m.nbody)
+        np.maximum.at(body_margin, m.geom_bodyid, geom_margin)
 
         def limit(own: float) -> float:
             # contacts are found up to the margin; a pair with a smaller limit is filtered
             return own if own < margin else np.inf
 
-        self._limit = np.full(2 * FLOOR, np.inf)  # by OR of the pair's groups
+        limits = np.full(2 * FLOOR, np.inf)  # by OR of the pair's groups
         for robot in ROBOT:
             for other in SURROUNDINGS:
-                self._limit[robot | other] = limit(clearance)
+                limits[robot | other] = limit(clearance)
         resting = -RESTING_TOLERANCE if carried_clearance == 0.0 else limit(carried_clearance)
-        self._limit[GHOST | STATIC] = self._limit[GHOST | FLOOR] = resting
-        self._limit[GHOST | OBJECT] = limit(carried_clearance)
-        self._filter_free = clearance < margin
-        self._filter_carrying = bool(np.isfinite(self._limit).any())
-        self._clearance, self._carried_clearance = float(clearance), float(carried_clearance)
+        limits[GHOST | STATIC] = limits[GHOST | FLOOR] = resting
+        limits[GHOST | OBJECT] = limit(carried_clearance)
+        return (geom_margin, body_margin, limits, clearance < margin,
+                bool(np.isfinite(limits).any()))
 
     @contextmanager
     def keeping(self, clearance: float, carried_clearance: float = 0.0) -> Iterator[World]:
@@ -351,7 +374,10 @@ class World:
         Hot path: no argument checking beyond what numpy does on assignment.
         """
         d = self._data
-        d.qpos[self._qsel] = q
+        try:  # a float64 row of the robot's length
+            self._qpos_cells[self._qspan] = q  # type: ignore[call-overload]
+        except (TypeError, ValueError):  # anything else: numpy's checks and conversions
+            d.qpos[self._qsel] = q
         mujoco.mj_kinematics(self.model, d)
         mujoco.mj_collision(self.model, d)
         return d.ncon == 0 or self._contacts_allowed()
@@ -371,21 +397,24 @@ class World:
         ``(joint, offset, ((k, ratio), ...))`` is set to ``offset + sum(ratio * x[k])``.
         ``x`` need only be indexable (an OMPL state will do): a planner's inner loop then
         writes MuJoCo's qpos directly and builds no array, which saves about a fifth of a
-        check's time. The joints are written one by one through a memoryview of qpos
-        (a float store, no numpy indexing) and a follower's terms by a plain loop: about
-        0.5 us of a check's 10 in the kitchen."""
+        check's time. The reference row and then the joints one by one are written through
+        a memoryview of qpos (a float store, no numpy indexing), a follower's terms by a
+        plain loop: about 1 us of a check's 10 in the kitchen."""
         model, data = self.model, self._data
         qpos, kinematics, collision = data.qpos, mujoco.mj_kinematics, mujoco.mj_collision
-        cells = memoryview(qpos).cast("B").cast("d")  # the same memory, typed as floats
+        cells = self._qpos_cells
         adr = self.robot.qpos_adr
         lead_adr = tuple(enumerate(int(adr[i]) for i in lead))
         follow_adr = tuple((int(adr[j]), float(offset), tuple((int(k), float(r)) for k, r in terms))
                            for j, offset, terms in follow)
         q_ref = np.asarray(q_ref, dtype=float).copy()
         rows, contacts_allowed = self._qsel, self._contacts_allowed
+        # the reference row through typed memory too, where the robot's block is contiguous
+        store: Any = qpos if self._qspan is None else cells
+        row: Any = q_ref if self._qspan is None else q_ref.data
 
         def is_valid(x: Indexable) -> bool:
-            qpos[rows] = q_ref
+            store[rows] = row
             for k, a in lead_adr:
                 cells[a] = x[k]
             for a, value, terms in follow_adr:

@@ -479,7 +479,15 @@ class BoomWorld(DiscWorld):
 
 
 def boom_points(world: BoomWorld):
-    return lambda q: np.array([[q[0], q[1], 0.0], world.tip(q)])
+    """The tracked points (base, tip), as ``sweep.robot_points`` gives them: (2, 3) at one
+    configuration, (N, 2, 3) at N."""
+    def points(q: np.ndarray) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        if q.ndim == 2:
+            return np.array([points(row) for row in q])
+        return np.array([[q[0], q[1], 0.0], world.tip(q)])
+
+    return points
 
 
 def test_sweep_between_rows_catches_the_tip_cutting_through_a_post(monkeypatch) -> None:
@@ -595,6 +603,47 @@ def test_kitchen_transfer_carries_the_can(kitchen) -> None:
     world.set_config(result.path[-1])
     assert np.linalg.norm(world.object_pose("cokecan_2").pos - start_can.pos) > 0.1
     world.detach("cokecan_2")
+
+
+def test_grasp_goal_is_joined_by_a_straight_leg_along_the_tool_axis(kitchen) -> None:
+    """The top grasp has the fingers around the can: OMPL plans to the point with the tool
+    LEG_LENGTH back along its approach axis, and the path ends with the straight edge from
+    there, checked at the final criterion like every edge."""
+    from tamp_mj.motion import query
+
+    world = kitchen.world
+    result = plan_motion(world, kitchen.arm, kitchen.home, kitchen.top, seed=0, direct=False)
+    assert_good_path(world, result, kitchen.home, kitchen.top, 0.05)
+    assert path_collision(world, result.path)[1] == ""
+    grasp = world.tool_pose(kitchen.top)
+    backed = grasp.pos - query.LEG_LENGTH * grasp.matrix()[:, 2]
+    gaps = [float(np.linalg.norm(world.tool_pose(q).pos - backed)) for q in result.path]
+    i = int(np.argmin(gaps))
+    assert gaps[i] < 2e-3 and world.tool_pose(result.path[i]).distance(grasp)[1] < 0.02
+    leg = result.path[i:]
+    t = (leg[:, 4] - leg[0, 4]) / (leg[-1, 4] - leg[0, 4])
+    assert np.allclose(leg, leg[0] + t[:, None] * (leg[-1] - leg[0]), atol=1e-9)  # straight
+
+
+def test_retreats_back_the_tool_off_or_lift_it_with_its_orientation_kept(kitchen) -> None:
+    from tamp_mj.motion import legs
+    from tamp_mj.motion.chart import joint_chart
+
+    world = kitchen.world
+    chart = joint_chart(world, kitchen.arm, kitchen.home)
+    x = chart.from_q(kitchen.top)
+    grasp = world.tool_pose(kitchen.top)
+    axis = grasp.matrix()[:, 2]
+    ways = [-axis, np.array([0.0, 0.0, 1.0]), -0.5 * axis, np.array([0.0, 0.0, 0.5])]
+    points = list(legs.retreats(world, chart, x, 0.1))
+    assert points
+    for point in points:
+        assert np.all(point >= chart.lower) and np.all(point <= chart.upper)
+        tool = world.tool_pose(chart.to_q(point))
+        assert min(np.linalg.norm(tool.pos - grasp.pos - 0.1 * way) for way in ways) < 1e-3
+        assert tool.distance(grasp)[1] < 0.01
+    base = joint_chart(world, kitchen.base, kitchen.home)
+    assert not list(legs.retreats(world, base, base.from_q(kitchen.home), 0.1))
 
 
 def test_benchmark_log_converts_to_a_planner_arena_database(tmp_path: Path) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import mujoco
 import numpy as np
 import pytest
@@ -427,3 +429,69 @@ def test_focus_follows_the_objects_it_was_computed_for(world) -> None:
             assert [world.is_valid(q) for q in qs] == full
         answers.append(full)
     assert answers[0] != answers[1]  # the can is in the way of some samples
+
+
+def test_the_arm_base_link_never_touches_the_head_it_is_excluded_from(world) -> None:
+    """tiago.xml excludes arm_1_link against the head links, which collision checks would
+    otherwise test in every arm configuration: a proof that they cannot touch. Their
+    relative pose depends only on the hinges between them (arm_1, head_1, head_2); on a
+    grid over the hinges' ranges no point moves farther than sum(r_j * h_j / 2) from where
+    the nearest grid point has it (r_j: how far the moving geoms reach from hinge j), so
+    the smallest grid distance minus that bound is a lower bound over the whole ranges."""
+    m = world.physics_model
+    arm, heads = m.body("arm_1_link").id, (m.body("head_1_link").id, m.body("head_2_link").id)
+    excluded = {(int(s) >> 16, int(s) & 0xFFFF) for s in m.exclude_signature}
+    assert {tuple(sorted((arm, h))) for h in heads} <= excluded
+    joints = [m.joint(n).id for n in ("arm_1_joint", "head_1_joint", "head_2_joint")]
+    assert sorted(_joints_between(m, arm, heads[1])) == sorted(joints)
+    assert all(m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in joints)
+    data = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, data, 0)
+    mujoco.mj_kinematics(m, data)
+    arm_geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == arm and m.geom_contype[g]]
+    head_geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] in heads
+                  and (m.geom_contype[g] or m.geom_conaffinity[g])]
+    assert arm_geoms and head_geoms
+
+    def reach(geoms: list[int], chain: list[int]) -> list[float]:
+        # per hinge of the chain (top down): farthest geom point from its anchor, through
+        # the anchors below it (distances fixed within each link)
+        anchors = [data.xanchor[j] for j in chain]
+        out = []
+        for i in range(len(chain)):
+            via = sum(float(np.linalg.norm(anchors[k + 1] - anchors[k]))
+                      for k in range(i, len(chain) - 1))
+            out.append(max(via + float(np.linalg.norm(data.geom_xpos[g] - anchors[-1]))
+                           + float(m.geom_rbound[g]) for g in geoms))
+        return out
+
+    radius = reach(arm_geoms, joints[:1]) + reach(head_geoms, joints[1:])
+    step = 0.1
+    grids = [np.linspace(lo, hi, int(np.ceil((hi - lo) / step)) + 1)
+             for lo, hi in m.jnt_range[joints]]
+    slack = sum(r * (g[1] - g[0]) / 2 for r, g in zip(radius, grids, strict=True))
+    adr = m.jnt_qposadr[joints]
+    closest = np.inf
+    for values in itertools.product(*grids):
+        data.qpos[adr] = values
+        mujoco.mj_kinematics(m, data)
+        closest = min(closest, *(mujoco.mj_geomDistance(m, data, a, h, 1.0, None)
+                                 for a in arm_geoms for h in head_geoms))
+    assert closest - slack > 0.03, (closest, slack)  # tiago.xml says: at least 3 cm
+
+
+def _joints_between(m: mujoco.MjModel, a: int, b: int) -> list[int]:
+    """Joints of the bodies on the tree path from body ``a`` to body ``b`` (their common
+    ancestor's own joints excluded)."""
+    def up(body: int) -> list[int]:
+        chain = [body]
+        while body:
+            body = int(m.body_parentid[body])
+            chain.append(body)
+        return chain
+
+    above_a, above_b = up(a), up(b)
+    common = next(x for x in above_a if x in above_b)
+    bodies = above_a[:above_a.index(common)] + above_b[:above_b.index(common)]
+    return [j for body in bodies
+            for j in range(m.body_jntadr[body], m.body_jntadr[body] + m.body_jntnum[body])]

@@ -187,6 +187,13 @@
     <exclude body1="arm_2_link" body2="torso_lift_link"/>
     <exclude body1="arm_3_link" body2="torso_lift_link"/>
     <exclude body1="gripper_left_finger_link" body2="gripper_right_finger_link"/>
+    <!-- They never touch: over the whole ranges of arm_1, head_1 and head_2 (the only joints
+         between them) they come no closer than about 6.7 cm, at least 3 cm by the proof in
+         tests/test_world.py (a grid and a Lipschitz bound); yet they are inside each other's
+         bounding spheres in every arm configuration, so left in, the pair cost every
+         collision check a capsule-box test for nothing. -->
+    <exclude body1="arm_1_link" body2="head_1_link"/>
+    <exclude body1="arm_1_link" body2="head_2_link"/>
   </contact>
 
   <!-- One position actuator per planning joint, in configuration order. The base gains are

@@ -15,9 +15,19 @@ made while the object is attached. Once the start is known valid, the query runs
 the parts it moves) are left out, with the same answers.
 
 Pipeline of :func:`plan_motion`: start/goal checks (colliding geoms named) -> direct edge
-(when valid, returned without a planner run; ``planner == "direct"``) -> OMPL (first exact
-solution; approximate ones are failures) -> settling at the rows -> random shortcuts ->
-settling at the final criterion -> interpolation to ``max_step`` -> dense re-validation.
+(when valid, returned without a planner run; ``planner == "direct"``) -> end legs -> OMPL
+(first exact solution; approximate ones are failures) -> settling at the rows -> random
+shortcuts -> settling at the final criterion -> interpolation to ``max_step`` -> dense
+re-validation.
+
+End legs (:mod:`tamp_mj.motion.legs`): an end within ``NEAR_CONTACT`` of the robot's
+surroundings (beyond the clearances: a grasp, a place) is where OMPL's coarse edge checks
+go wrong, an edge grazing the object just before reaching it. OMPL therefore plans to a
+point with the tool ``LEG_LENGTH`` back along its approach axis (else lifted, else half as
+far), and the path joins it to the end by a straight edge that passed the final criterion
+before OMPL ran; the legs are kept as they are (settling and shortcuts work between them).
+An end where no such point is valid with its edge, or whose chart cannot move the tool
+freely (the base alone), is planned to directly.
 
 The final criterion for an edge between two waypoints: a configuration every ``max_step``
 (in the joint that moves most), and configurations between those so that no robot point

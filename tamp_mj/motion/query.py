@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from tamp_mj.errors import TampError, UnknownNameError
+from tamp_mj.motion import legs, sweep
 from tamp_mj.motion import path as paths
-from tamp_mj.motion import sweep
 from tamp_mj.motion.chart import (
     JointChart,
     joint_chart,
@@ -76,6 +76,18 @@ REPAIR_TIME_SHARE = 0.1
 DETOUR_TRIES = 8
 DETOUR_SPREAD = 0.3
 REPAIR_RANGE = 0.5
+# An end of a query closer than NEAR_CONTACT (m) to the robot's surroundings beyond the
+# query's clearances (a grasp or place configuration) gets a straight leg
+# (tamp_mj.motion.legs): OMPL plans to a point with the tool LEG_LENGTH (m) back along its
+# approach axis (else up, else half as far), joined to the end by an edge checked at the
+# final criterion before OMPL runs. Kitchen top and lateral grasp queries (20 seeds):
+# median planning checks 598 -> 191 and 506 -> 290 (seeds 40-79: 549 -> 174, 527 -> 218);
+# legs of 5, 10, 12 and 20 cm took more (386/360, 306/360, 224/280, 306/282: shorter ones
+# leave the fingers around the can, whose 12 cm pads the edges out of the leg still graze).
+# An end that needs no leg pays for it too (the transfer query's start, the can standing
+# on the counter: 36 -> 66 planning checks).
+NEAR_CONTACT = 0.05
+LEG_LENGTH = 0.15
 # Share of the time limit an asymptotically optimal planner spends improving its path (it
 # uses all the time it is given); the rest is left to settling, repairs and reruns.
 OPTIMIZING_TIME_SHARE = 0.5
@@ -137,6 +149,8 @@ def plan_motion(
                                    joint_names(control_set, len(start)))
         if refused is not None:
             return refused
+        if search:  # only a search plans to the ends of legs
+            query.near = query.near_contact()
         focus = getattr(world, "focused", None)  # stand-in worlds have none
         if focus is not None:  # the start is valid: pairs that cannot change are left out
             stack.enter_context(focus(moved_joints(chart), start))
@@ -194,6 +208,7 @@ class _Query:
         self.merged: dict[bytes, list[np.ndarray]] = {}  # edge_key -> waypoints merged away
         self.repairs = 0  # repairs settling the current OMPL path took
         self.x_start = self.x_goal = np.empty(0)
+        self.near = (False, False)  # whether the start, the goal is next to contact
         self._valid_x = point_checker(world, chart)
 
     # ------------------------------------------------------------------ validity
@@ -216,7 +231,7 @@ class _Query:
         """The sweep's planning points between consecutive planning points ``xs``."""
         if self.points is None or self.sweep_step is None:
             return xs[:0]
-        tracked = np.array([self.points(q) for q in self.chart.to_q(xs)])
+        tracked = self.points(self.chart.to_q(xs))
         return sweep.along(xs, tracked, self.sweep_step)
 
     def spent(self) -> int:
@@ -301,6 +316,37 @@ class _Query:
                                "goal breaks the control set's coupling of "
                                + ", ".join(joint_names[i] for i in coupled), self.planner)
         return None
+
+    def near_contact(self) -> tuple[bool, bool]:
+        """Whether the start, the goal (both valid) is closer than ``NEAR_CONTACT`` to the
+        robot's surroundings beyond the query's clearances, what it carries included:
+        checked with both clearances raised by that much, on the whole scene (before the
+        focus); False where no leg could be made (a world without the clearance API, a
+        chart that cannot move the tool freely)."""
+        world = self.world
+        keeping = getattr(world, "keeping", None)
+        if keeping is None or len(self.chart.lead) < 6:
+            return False, False
+        start, goal = self.chart.to_q(np.array([self.x_start, self.x_goal]))
+        self.checks += 2
+        with keeping(world.clearance + NEAR_CONTACT, world.carried_clearance + NEAR_CONTACT):
+            return not world.is_valid(start), not world.is_valid(goal)
+
+    def ends(self) -> tuple[np.ndarray, np.ndarray]:
+        """The planning points OMPL joins: per end next to contact (:attr:`near`) the
+        first of :func:`legs.retreats` that is valid and whose straight edge to the end
+        passes the final criterion (remembered as passed), else the end itself."""
+        out = []
+        for end, near, outward in ((self.x_start, self.near[0], True),
+                                   (self.x_goal, self.near[1], False)):
+            point = end
+            for leg in (legs.retreats(self.world, self.chart, end, LEG_LENGTH) if near else ()):
+                a, b = (end, leg) if outward else (leg, end)  # edges are keyed in path order
+                if self.is_valid_x(leg) and self.edge_ok(a, b):
+                    point = leg
+                    break
+            out.append(point)
+        return out[0], out[1]
 
     # ------------------------------------------------------------------ stages
 
@@ -494,9 +540,10 @@ class _Query:
             return self.result(MotionStatus.NO_SOLUTION, "the straight segment is not valid",
                                "direct", simplify_time)
         outcome = "timeout"
+        a, b = self.ends()
         for attempt, resolution in enumerate(EDGE_RESOLUTIONS):
             run_seed = child_seed(seed, attempt + 1)
-            found = self.ompl(x_start, x_goal, resolution, run_seed)
+            found = self.ompl(a, b, resolution, run_seed)
             if found is None:
                 outcome = "timeout"
                 break
@@ -505,15 +552,16 @@ class _Query:
                 break
             t1, repair_before, spent = time.perf_counter(), self.repair_time, self.spent()
             self.repairs = 0
-            settled = self.settle(paths.unwrap(found.waypoints, self.chart.wrapped, x_start),
+            settled = self.settle(paths.unwrap(found.waypoints, self.chart.wrapped, a),
                                   run_seed, final=False)
             settling = self.spent() - spent
             self.simplified += settling
             rows, why = None, "an edge of its path could not be repaired"
             if settled is not None:
                 settled = self.settle(self.shorten(settled, run_seed, settling), run_seed)
-            if settled is not None:
-                rows, kept, why = self.finish(settled)
+            if settled is not None:  # the legs, if any, are kept as they are
+                rows, kept, why = self.finish(np.array(
+                    [x_start] * (a is not x_start) + list(settled) + [x_goal] * (b is not x_goal)))
             simplify_time += time.perf_counter() - t1 - (self.repair_time - repair_before)
             self.simplify_checks += self.spent() - spent
             if rows is not None:

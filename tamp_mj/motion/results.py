@@ -34,7 +34,7 @@ class MotionResult:
     length_rad: float = 0.0          # over the hinge joints (base yaw, arm, head)
     joint_names: tuple[str, ...] = ()  # of the columns of ``path``
     #: Of ``checks``, those made in the stages ``plan_time`` covers (end checks, direct
-    #: edge, OMPL runs, repairs): the planning cost per query, in checks.
+    #: edge, end legs, OMPL runs, repairs): the planning cost per query, in checks.
     plan_checks: int = 0
 
     @property

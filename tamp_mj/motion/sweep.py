@@ -20,7 +20,8 @@ if TYPE_CHECKING:
 
 #: Largest move (m) of a tracked robot point between two validated configurations.
 SWEEP_STEP = 0.005
-#: Tracked points at a full configuration: (P, 3) world positions.
+#: Tracked points at a full configuration: (P, 3) world positions; at (N, dof) of them,
+#: (N, P, 3) (one call for a segment's rows).
 Points = Callable[[np.ndarray], np.ndarray]
 
 
@@ -68,14 +69,17 @@ class _Tracker:
         n = k + (site is not None) + len(carried)
 
         def points(q: np.ndarray) -> np.ndarray:
-            qpos[rows] = q
-            kinematics(model, data)
-            out = np.empty((n, 3))
-            out[:k] = xpos[bodies]
-            if site is not None:
-                out[k] = site
-            for i, (pos, rot, rel) in enumerate(carried, start=n - len(carried)):
-                out[i] = pos + rot @ rel
+            qs = np.asarray(q, dtype=float)
+            out = np.empty((*qs.shape[:-1], n, 3))
+            for q_row, row in zip(qs.reshape(-1, qs.shape[-1]), out.reshape(-1, n, 3),
+                                  strict=True):
+                qpos[rows] = q_row
+                kinematics(model, data)
+                row[:k] = xpos[bodies]
+                if site is not None:
+                    row[k] = site
+                for i, (pos, rot, rel) in enumerate(carried, start=n - len(carried)):
+                    row[i] = pos + rot @ rel
             return out
 
         return points
