@@ -29,7 +29,10 @@ instance solved on every seed, the infeasible one failing with its documented re
 per run) and prints its summary: success with a confidence interval, stage medians and p90.
 
 ``cpu`` is the solve's (warm) or the whole process's (cold) CPU time: on a shared machine
-it moves less with the load than the wall times.
+it moves less with the load than the wall times. After the warm tables, per instance:
+grasp selection's share of the total, and the IK calls per solve (``tamp_mj.ik.solve_ik``:
+grasp and place candidates, approach offsets) with their mean time per call, the other
+checkout's in brackets.
 """
 
 from __future__ import annotations
@@ -70,16 +73,38 @@ def warm_worker(name: str, seeds: int) -> list[Run]:
     config = parse_config(get_instance(name).config)
     world = load_world(config)
     solve(config, world=world, seed=10_000)  # first solve pays the lazy imports: not timed
+    tally = count_ik()
     runs = []
     for seed in range(seeds):
         for held in list(world.attached):  # a failed solve may leave its object held
             world.detach(held)
+        tally.update(calls=0, seconds=0.0)
         cpu = time.process_time()
         result = solve(config, world=world, seed=seed)
         cpu = time.process_time() - cpu
         runs.append({"seed": seed, "status": result.status.value, "reason": result.reason,
-                     "times": {**result.times.to_dict(), "cpu": cpu}})
+                     "times": {**result.times.to_dict(), "cpu": cpu}, "ik": dict(tally)})
     return runs
+
+
+def count_ik() -> dict[str, float]:
+    """Counts the calls of ``tamp_mj.ik.solve_ik`` in this process from now on (grasp and
+    place candidates, approach offsets) and the seconds spent in them."""
+    import tamp_mj.ik as ik
+
+    tally: dict[str, float] = {"calls": 0, "seconds": 0.0}
+    solve_ik = ik.solve_ik
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        t0 = time.perf_counter()
+        try:
+            return solve_ik(*args, **kwargs)
+        finally:
+            tally["calls"] += 1
+            tally["seconds"] += time.perf_counter() - t0
+
+    ik.solve_ik = counted  # the callers import it when they call it
+    return tally
 
 
 def cold_worker(name: str, seeds: int) -> list[Run]:
@@ -154,7 +179,40 @@ def summary(runs: list[Run], stages: tuple[str, ...]) -> dict[str, Any]:
         values = [float(r["times"][stage]) for r in runs]
         figures[stage] = {"median": statistics.median(values),
                           "p90": percentile(values, 0.9)}
+    if runs and all("ik" in r for r in runs):
+        calls = sum(r["ik"]["calls"] for r in runs)
+        figures["ik"] = {"calls": statistics.median(r["ik"]["calls"] for r in runs),
+                         "ms_per_call": 1000 * sum(r["ik"]["seconds"] for r in runs)
+                         / max(calls, 1),
+                         "ms": 1000 * statistics.median(r["ik"]["seconds"] for r in runs)}
     return figures
+
+
+def print_ik_table(results: dict[str, dict[str, Any]], reference: dict[str, Any] | None
+                   ) -> None:
+    """Grasp selection's share of the total (medians) and the IK calls per solve, per
+    instance; with a reference (the other checkout), its figures beside."""
+    print("\nwarm: grasp selection share of the total (medians), IK calls per solve (median),"
+          " ms per IK call (mean), IK ms per solve (median)" + ("; previous in brackets"
+                                                                if reference else ""))
+    print(f"{'instance':15s} {'share':>13s} {'IK calls':>13s} {'ms/call':>15s} {'IK ms':>15s}")
+
+    def cells(fig: dict[str, Any]) -> tuple[str, ...]:
+        share = fig["grasp_selection"]["median"] / max(fig["total"]["median"], 1e-9)
+        ik = fig.get("ik", {"calls": float("nan"), "ms_per_call": float("nan"),
+                            "ms": float("nan")})
+        return (f"{100 * share:4.0f}%", f"{ik['calls']:5.0f}", f"{ik['ms_per_call']:6.2f}",
+                f"{ik['ms']:6.1f}")
+
+    for name, fig in results.items():
+        ours = cells(fig)
+        prev = (reference or {}).get(name)
+        theirs = cells(prev) if prev is not None else None
+        line = f"{name:15s}"
+        for k, width in enumerate((13, 13, 15, 15)):
+            text = ours[k] if theirs is None else f"{ours[k]} ({theirs[k].strip()})"
+            line += f" {text:>{width}s}"
+        print(line)
 
 
 def print_table(mode: str, results: dict[str, dict[str, Any]],
@@ -277,6 +335,8 @@ def main() -> int:
         for mode in modes:
             print_table(mode, previous[mode], None, "-")
             print_table(mode, results[mode], previous, "that")
+    if "warm" in modes:
+        print_ik_table(results["warm"], previous.get("warm"))
     if args.json is not None:
         args.json.write_text(json.dumps({"tree": results, "against": previous}, indent=1)
                              + "\n")

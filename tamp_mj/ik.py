@@ -9,12 +9,17 @@ whole step instead of crawling along the limit). The first attempt starts at ``q
 then at the caller's warm starts (solutions for nearby targets; a solution from any of
 these is returned as is: the least motion), the others at seeded uniform samples within the
 limits, and of the first few of those that succeed the one nearest ``q_init`` is returned.
-Cheap rejection first: a target farther from the arm's pivot than the arm reaches
-(:meth:`World.reach`) gets no descent at all, and all the descents of one call share
-``ITERATION_BUDGET`` iterations. A target is also given up early when the gripper (or what
-it carries) collides with the scene at a solution (the target puts it there in every
-posture), and when no descent of the first few got anywhere near it (``HOPELESS``: an
-orientation the arm cannot take there).
+Cheap rejection first, each a bound that holds for every tool pose within the tolerances
+of the target, so no target IK could solve is refused: no descent at all for a target
+farther from the arm's pivot than the arm reaches (:meth:`World.reach`), for one whose
+wrist centre (fixed by the tool pose: the point where the wrist's axes meet) is out of the
+shoulder's reach (:class:`~tamp_mj.world_reach.ArmReach`: this is what rules out most
+grasps from the wrong side), and for one that puts the gripper (or what it carries) deep
+in the scene (:meth:`_Kinematics.gripper_sunk`: the gripper is rigid below the grasping
+link, so it is there in every posture). All the descents of one call share
+``ITERATION_BUDGET`` iterations. A target is also given up early when the gripper collides
+with the scene at a solution, and when no descent of the first few got anywhere near it
+(``HOPELESS``: an orientation the arm cannot take there).
 
 Tool frame (the robot's tool site): z = approach direction, y = closing axis.
 """
@@ -29,9 +34,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from tamp_mj.errors import TampError
-from tamp_mj.geometry import Pose, quat_conj, quat_mul, wrap_angles
+from tamp_mj.geometry import Pose, wrap_angles
 from tamp_mj.robot import TIAGO
 from tamp_mj.seeding import check_seed
+from tamp_mj.world_reach import ArmReach, arm_reach
 
 if TYPE_CHECKING:
     from tamp_mj.controls import ControlSet
@@ -64,7 +70,11 @@ class IkError(TampError, ValueError):
 
 def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
     """Rotation vector (world frame) turning ``current`` into ``target`` (quats w x y z)."""
-    dq = quat_mul(target, quat_conj(current))
+    import mujoco
+
+    inverse, dq = np.empty(4), np.empty(4)
+    mujoco.mju_negQuat(inverse, current)
+    mujoco.mju_mulQuat(dq, target, inverse)
     if dq[0] < 0:
         dq = -dq
     s = math.sqrt(float(dq[1:] @ dq[1:]))
@@ -100,8 +110,10 @@ class _Kinematics:
         self.data = mujoco.MjData(self.model)
         self.qpos_adr = world.robot.qpos_adr
         self.dof_adr = self.model.jnt_dofadr[world.robot.joint_ids]
-        site = world.robot.spec.tool_site
-        self.site = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, site)
+        self.joint_ids = world.robot.joint_ids
+        self.site_name = world.robot.spec.tool_site
+        self.site = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, self.site_name)
+        self._arms: dict[tuple[int, ...], ArmReach | None] = {}
         self._jac = np.zeros((6, self.model.nv))  # rows: position, then rotation
 
         def labels(link: str) -> frozenset[str]:
@@ -113,6 +125,11 @@ class _Kinematics:
         # where the tool target puts it, whatever the posture
         self.gripper = labels(world.robot.spec.grasp_link)
         self.robot = labels(world.robot.spec.root)
+        link = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, world.robot.spec.grasp_link)
+        root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, world.robot.spec.root)
+        self.hand_bodies = np.array([b for b in range(m.nbody) if in_subtree(m, b, link)])
+        self.hand_geoms = np.isin(m.geom_bodyid, self.hand_bodies)
+        self.robot_geoms = np.array([in_subtree(m, int(b), root) for b in m.geom_bodyid])
 
     def tool(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         self.data.qpos[self.qpos_adr] = q
@@ -121,6 +138,76 @@ class _Kinematics:
         quat = np.empty(4)
         self._mj.mju_mat2Quat(quat, self.data.site_xmat[self.site])
         return self.data.site_xpos[self.site].copy(), quat
+
+    def arm(self, moved: Sequence[int]) -> ArmReach | None:
+        """The :class:`ArmReach` of the arm that the robot joints ``moved`` (indices into
+        q) form (cached per set of joints: it holds in any posture)."""
+        key = tuple(moved)
+        if key not in self._arms:
+            joints = {int(self.joint_ids[i]) for i in key}
+            self._arms[key] = arm_reach(self.data, joints, self.site_name)
+        return self._arms[key]
+
+    def wrist_gap(self, moved: Sequence[int], target: Pose) -> float:
+        """How far (m) the wrist centre of a tool at ``target`` is out of reach of the arm
+        ``moved`` forms, at least (-inf when unknown), the base where the last
+        configuration passed to :meth:`tool` puts it."""
+        arm = self.arm(moved)
+        if arm is None:
+            return -math.inf
+        rot = self.data.xmat[arm.base].reshape(3, 3)
+        centre = target.pos + target.matrix() @ arm.centre_in_tool - self.data.xpos[arm.base]
+        return arm.gap(rot.T @ centre)
+
+    def wrist_lever(self, moved: Sequence[int]) -> float:
+        """Distance (m) from the tool site to the wrist centre (0 when unknown): how far an
+        orientation error of 1 rad moves that centre at most."""
+        arm = self.arm(moved)
+        return 0.0 if arm is None else float(np.linalg.norm(arm.centre_in_tool))
+
+    def gripper_sunk(self, world: World, q: np.ndarray, target: Pose, position_tol: float,
+                     orientation_tol: float) -> bool:
+        """Whether the gripper, or what it carries, with the tool site at ``target`` (the
+        fingers as in ``q``) sinks into the robot's surroundings (the world's state) deeper
+        than any tool pose within the tolerances can take it out: then it collides at every
+        solution. A geom whose farthest point is r from the tool site moves by at most
+        ``position_tol + orientation_tol * r`` between the two poses, and the depth of a
+        contact changes by no more than the geom moves.
+
+        The gripper is moved there rigidly, without the arm: its bodies and geoms are
+        placed by the tool's displacement after the kinematics of ``q``, then MuJoCo's
+        collision of the planning model (the world's bits and ghosts) runs."""
+        mj, m, d = self._mj, self.model, self.data
+        d.qpos[:] = world.data.qpos
+        d.qpos[self.qpos_adr] = q
+        mj.mj_kinematics(m, d)
+        turn = target.matrix() @ d.site_xmat[self.site].reshape(3, 3).T
+        shift = target.pos - turn @ d.site_xpos[self.site]
+        hand = self.hand_bodies
+        for pos, mat in ((d.xpos, d.xmat), (d.xipos, d.ximat)):
+            pos[hand] = pos[hand] @ turn.T + shift
+            mat[hand] = (turn @ mat[hand].reshape(-1, 3, 3)).reshape(-1, 9)
+        for b in hand:
+            mj.mju_mat2Quat(d.xquat[b], d.xmat[b])
+        geoms = self.hand_geoms
+        d.geom_xpos[geoms] = d.geom_xpos[geoms] @ turn.T + shift
+        d.geom_xmat[geoms] = (turn @ d.geom_xmat[geoms].reshape(-1, 3, 3)).reshape(-1, 9)
+        mj.mj_collision(m, d)
+        if not d.ncon:
+            return False
+        pairs = d.contact.geom[:d.ncon]
+        held = np.isin(m.geom_bodyid, [m.body(name).id for name in world.attached])
+        other = self.robot_geoms | held
+        ours = np.where(self.hand_geoms[pairs[:, 0]] & ~other[pairs[:, 1]], pairs[:, 0],
+                        np.where(self.hand_geoms[pairs[:, 1]] & ~other[pairs[:, 0]],
+                                 pairs[:, 1], -1))
+        sunk = ours >= 0
+        if not sunk.any():
+            return False
+        g = ours[sunk]
+        lever = np.linalg.norm(d.geom_xpos[g] - target.pos, axis=1) + m.geom_rbound[g]
+        depth = -d.contact.dist[:d.ncon][sunk]
+        return bool(np.any(depth > position_tol + orientation_tol * lever))
 
     def jacobian(self) -> np.ndarray:
         """(6, 15) d[pos; rot] / dq at the last configuration passed to :meth:`tool`."""
@@ -158,7 +245,9 @@ def solve_ik(
     ``starts``: further configurations to descend from, after ``q_init`` and before the
     random ``restarts`` (solutions for nearby targets); their joints outside the control
     set are ignored. A target beyond the arm's reach is refused before any descent, and
-    all descents together stop after ``ITERATION_BUDGET`` iterations.
+    so, when more than one descent may be made, is one whose wrist centre is out of reach
+    or that sinks the gripper into the scene; all descents together stop after
+    ``ITERATION_BUDGET`` iterations.
     """
     from tamp_mj.motion.chart import joint_chart, moved_joints
 
@@ -172,13 +261,21 @@ def solve_ik(
         raise IkError(f"restarts must be an integer >= 0, got {restarts!r}")
     chart = joint_chart(world, control_set, q_init)
     kin = _kinematics(world)
-    if not _within_reach(world, moved_joints(chart), q_init, target.pos, position_tol):
+    moved = moved_joints(chart)
+    if not _within_reach(world, moved, q_init, target.pos, position_tol):
         return None
     rng = np.random.default_rng(check_seed(seed))
     x0 = _bounded(chart, chart.from_q(q_init))
     kin.tool(chart.to_q(x0))
     # Dimensions that cannot move the tool (the fingers) keep their q_init values.
     active = np.any(np.abs(kin.jacobian() @ chart.mix) > 1e-9, axis=0)
+    if restarts or starts:  # a single descent from q_init costs less than these checks
+        lever = kin.wrist_lever(moved)
+        if kin.wrist_gap(moved, target) > position_tol + orientation_tol * lever:
+            return None  # no solution within the tolerances: the wrist is out of reach
+        if collision_free and kin.gripper_sunk(world, chart.to_q(x0), target, position_tol,
+                                               orientation_tol):
+            return None  # the gripper is in something at every solution
     tol = np.array([position_tol, orientation_tol])
     warm = [x0] + [_bounded(chart, chart.from_q(np.asarray(q, dtype=float))) for q in starts]
     found: list[np.ndarray] = []
@@ -252,12 +349,16 @@ def _descend(
     ``budget[0]`` (shared by all the descents of one solve); none is made without.
     """
     best, since_best, reached = np.inf, 0, None
+    goal, turn = target.pos, np.asarray(target.quat, dtype=float)
+    tol_pos, tol_rot = float(tol[0]), float(tol[1])
+    err = np.empty(6)  # position, then rotation error
     for _ in range(min(_ITERATIONS, budget[0])):
         budget[0] -= 1
         pos, quat = kin.tool(chart.to_q(x))
-        err = np.concatenate([target.pos - pos, _rotation_error(target.quat, quat)])
-        norms = np.sqrt([err[:3] @ err[:3], err[3:] @ err[3:]])
-        score = float(max(norms[0] / tol[0], norms[1] / tol[1]))
+        np.subtract(goal, pos, out=err[:3])
+        err[3:] = _rotation_error(turn, quat)
+        score = max(math.sqrt(float(err[:3] @ err[:3])) / tol_pos,
+                    math.sqrt(float(err[3:] @ err[3:])) / tol_rot)
         if score <= 1.0:
             reached = x.copy()
             if score <= 0.1:
@@ -279,12 +380,13 @@ def _step(jac: np.ndarray, err: np.ndarray, chart: JointChart, x: np.ndarray) ->
     without them: clamped afterwards, they would eat most of every step (the descent then
     crawls along the limit)."""
     dx = jac.T @ _solve_spd(jac @ jac.T + _DAMPED, err)
-    limited = ~chart.wrapped
-    blocked = limited & (((x <= chart.lower) & (dx < 0)) | ((x >= chart.upper) & (dx > 0)))
+    blocked = ((x <= chart.lower) & (dx < 0)) | ((x >= chart.upper) & (dx > 0))
+    if chart.wrapped.any():
+        blocked &= ~chart.wrapped
     if blocked.any():
         jac = np.where(blocked, 0.0, jac)
         dx = jac.T @ _solve_spd(jac @ jac.T + _DAMPED, err)
-    biggest = float(np.max(np.abs(dx)))
+    biggest = float(np.abs(dx).max())
     if biggest > _MAX_STEP:
         dx *= _MAX_STEP / biggest
     return dx
@@ -292,8 +394,10 @@ def _step(jac: np.ndarray, err: np.ndarray, chart: JointChart, x: np.ndarray) ->
 
 def _bounded(chart: JointChart, x: np.ndarray) -> np.ndarray:
     """Limited joints clamped to their range, wrapped ones (base yaw) wrapped."""
-    wrapped = wrap_angles(x)
-    return np.where(chart.wrapped, wrapped, np.clip(x, chart.lower, chart.upper))
+    clamped = np.minimum(np.maximum(x, chart.lower), chart.upper)
+    if not chart.wrapped.any():
+        return clamped  # the arm's charts: no numpy select per iteration
+    return np.where(chart.wrapped, wrap_angles(x), clamped)
 
 
 def cylinder_grasps(

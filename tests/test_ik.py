@@ -140,9 +140,60 @@ def test_out_of_reach_target_is_refused_before_any_descent(kitchen, monkeypatch)
     far = Pose(shoulder + np.array([0.0, 1.6, 0.0]), np.array([1.0, 0.0, 0.0, 0.0]))
     assert solve_ik(world, arm, far, home, seed=0) is None
     assert counts == []
-    near = Pose(shoulder + np.array([0.0, 0.7, 0.0]), np.array([1.0, 0.0, 0.0, 0.0]))
-    solve_ik(world, arm, near, home, seed=0, restarts=1)
+    top = home.copy()
+    top[3:11] = TOP_GRASP_ARM
+    solve_ik(world, arm, world.tool_pose(top), home, seed=0, restarts=1)
     assert counts  # within reach: tried
+
+
+def test_a_wrist_centre_out_of_reach_is_refused_before_any_descent(kitchen,
+                                                                 monkeypatch) -> None:
+    import tamp_mj.ik as ik
+    from tamp_mj.motion.chart import joint_chart, moved_joints
+
+    world, arm, home = kitchen
+    # the red can grasped from its far side, the gripper pointing back at the robot: the
+    # tool point is within the arm's length, the wrist 24 cm behind it is not
+    behind = cylinder_grasps(world.object_pose("cokecan_2"), CAN_RADIUS, CAN_HEIGHT)[2]
+    moved = moved_joints(joint_chart(world, arm, home))
+    assert ik._within_reach(world, moved, home, behind.pos, 0.005)
+    counts = _descents(monkeypatch)
+    assert solve_ik(world, arm, behind, home, seed=0, restarts=8) is None
+    assert counts == []
+    monkeypatch.setattr(ik._Kinematics, "wrist_gap", lambda *args: -np.inf)
+    assert solve_ik(world, arm, behind, home, seed=0, restarts=8) is None
+    assert counts  # the same answer, after descents
+
+
+def test_arm_reach_bounds_the_wrist_centre_in_every_posture(kitchen) -> None:
+    import mujoco
+
+    from tamp_mj.world_reach import arm_reach
+
+    world, _, home = kitchen
+    m = world.model
+    d = mujoco.MjData(m)
+    d.qpos[world.robot.qpos_adr] = home
+    mujoco.mj_kinematics(m, d)
+    arm_joints = [int(world.robot.joint_ids[i]) for i in range(3, 11)]  # torso, arm 1-7
+    reach = arm_reach(d, set(arm_joints), world.robot.spec.tool_site)
+    assert reach is not None
+    assert 0.2 < reach.span[0] < reach.span[1] < 0.8 and reach.slack <= 0.005
+    lower, upper = m.jnt_range[arm_joints].T
+    rng = np.random.default_rng(0)
+    site = m.site(world.robot.spec.tool_site).id
+    gaps = []
+    for k in range(400):  # uniform postures, and postures at the limits (the extremes)
+        q = rng.uniform(lower, upper) if k % 2 else np.where(rng.random(8) < 0.5, lower, upper)
+        q[0] = rng.uniform(lower[0], upper[0])
+        d.qpos[m.jnt_qposadr[arm_joints]] = q
+        mujoco.mj_kinematics(m, d)
+        centre = d.site_xpos[site] + d.site_xmat[site].reshape(3, 3) @ reach.centre_in_tool
+        np.testing.assert_allclose(centre, d.xanchor[arm_joints[-1]], atol=1e-9)
+        rot = d.xmat[reach.base].reshape(3, 3)
+        gaps.append(reach.gap(rot.T @ (centre - d.xpos[reach.base])))
+    assert max(gaps) <= 0.0  # never refused where the arm gets
+    assert max(gaps) > -0.02  # and tight: the stretched arm comes near the bound
 
 
 def test_descent_slides_along_joint_limits_instead_of_crawling(kitchen, monkeypatch) -> None:
@@ -184,7 +235,7 @@ def test_warm_starts_come_before_random_restarts_and_budget_bounds_all(kitchen,
     monkeypatch.setattr(ik, "_descend", descend)
     counts = _descents(monkeypatch)
     monkeypatch.setattr(ik, "ITERATION_BUDGET", 40)
-    hard = Pose(target.pos + np.array([0.0, 0.0, 0.35]), target.quat)
+    hard = Pose(target.pos + np.array([0.0, 0.0, 0.2]), target.quat)
     solve_ik(world, arm, hard, home, seed=0, restarts=8)
     assert 0 < sum(counts) <= 40
 
@@ -194,10 +245,11 @@ def test_a_target_out_of_the_arms_orientations_is_given_up_early(kitchen,
     import tamp_mj.ik as ik
 
     world, arm, home = kitchen
-    # the red can grasped from its far side, the gripper pointing back at the robot: within
-    # the arm's reach, but no posture takes that orientation there
-    behind = cylinder_grasps(world.object_pose("cokecan_2"), CAN_RADIUS, CAN_HEIGHT)[2]
-    np.testing.assert_allclose(behind.matrix()[:, 2], [0.0, -1.0, 0.0], atol=1e-9)
+    # the red can's far-side grasp (the gripper pointing back at the robot) 20 cm nearer
+    # the robot: the wrist centre within reach, but no posture takes that orientation there
+    far_side = cylinder_grasps(world.object_pose("cokecan_2"), CAN_RADIUS, CAN_HEIGHT)[2]
+    np.testing.assert_allclose(far_side.matrix()[:, 2], [0.0, -1.0, 0.0], atol=1e-9)
+    behind = Pose(far_side.pos + np.array([0.0, -0.2, 0.0]), far_side.quat)
     counts = _descents(monkeypatch)
     assert solve_ik(world, arm, behind, home, seed=0, restarts=8) is None
     assert len(counts) == 1 + ik.PROGRESS_RESTARTS  # q_init, then a few random starts
@@ -219,8 +271,35 @@ def test_a_gripper_in_collision_at_the_target_ends_the_search(kitchen, monkeypat
     assert q is not None and "cokecan_2_geom" in str(world.collisions(q))
     counts = _descents(monkeypatch)
     assert solve_ik(world, arm, inside, home, seed=0, restarts=8) is None
+    assert counts == []  # the gripper put there alone collides: no descent at all
+    monkeypatch.setattr(ik._Kinematics, "gripper_sunk", lambda *args: False)
+    assert solve_ik(world, arm, inside, home, seed=0, restarts=8) is None
     stopped = len(counts)
+    assert stopped > 0
     monkeypatch.setattr(ik, "_gripper_blocked", lambda *args: False)
     counts.clear()
     assert solve_ik(world, arm, inside, home, seed=0, restarts=8) is None
     assert stopped < len(counts)  # the first solution in collision ended it
+
+
+def test_the_gripper_moved_alone_collides_as_it_does_on_the_arm(kitchen) -> None:
+    import tamp_mj.ik as ik
+
+    world, arm, home = kitchen
+    kin = ik._kinematics(world)
+    grasps = cylinder_grasps(world.object_pose("cokecan_2"), CAN_RADIUS, CAN_HEIGHT,
+                             facing=home[:2])
+    inside = Pose(grasps[0].pos + 0.06 * grasps[0].matrix()[:, 2], grasps[0].quat)
+    q_in = solve_ik(world, arm, inside, home, seed=0, collision_free=False)
+    q_free = next(q for q in (solve_ik(world, arm, g, home, seed=4) for g in grasps)
+                  if q is not None)
+    assert q_in is not None and not world.is_valid(q_in) and world.is_valid(q_free)
+    # from home (another posture) the gripper is moved to each tool pose rigidly
+    assert kin.gripper_sunk(world, home, world.tool_pose(q_in), 0.0, 0.0)
+    assert not kin.gripper_sunk(world, home, world.tool_pose(q_free), 0.0, 0.0)
+    # 6 cm on: deeper than any pose within the IK's tolerances can take it out; 4 cm on:
+    # in contact at the target itself, but a pose 5 mm and 0.05 rad off may be clear
+    assert kin.gripper_sunk(world, home, inside, 0.005, 0.05)
+    shallow = Pose(grasps[0].pos + 0.04 * grasps[0].matrix()[:, 2], grasps[0].quat)
+    assert kin.gripper_sunk(world, home, shallow, 0.0, 0.0)
+    assert not kin.gripper_sunk(world, home, shallow, 0.005, 0.05)

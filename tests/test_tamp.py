@@ -414,3 +414,39 @@ def test_a_pick_crowded_by_a_place_is_retried_with_room(monkeypatch) -> None:
     assert placed.object_pose is not None  # round the grey can, room for the fingers
     gap = np.linalg.norm(placed.object_pose.pos[:2] - [-0.95, 0.40]) - 2 * 0.033
     assert gap >= candidates.GRASP_ROOM
+
+
+def test_box_grasps_refused_before_ik_leave_the_same_plan(monkeypatch) -> None:
+    """The box's grasps from the far side and the +x side put the wrist out of reach, those
+    from -x the palm into the red can: IK refuses them before any descent. The pick still
+    takes the first grasp in order that works, and the plan is the one IK makes without
+    those checks."""
+    import tamp_mj.ik as ik
+    from tamp_mj.instances import get_instance
+
+    config = get_instance("box").config
+    descents: list[int] = []
+    descend = ik._descend
+
+    def counted(*args):
+        descents.append(1)
+        return descend(*args)
+
+    monkeypatch.setattr(ik, "_descend", counted)
+    result = solve(config, seed=1)
+    assert result.ok, result.reason
+    checked = len(descents)
+    pick = result.actions[0]
+    names = [c.name for c in pick.candidates]
+    assert pick.chosen == "side_ny" == names[-1]
+    assert names[:6] == ["side_px", "side_px_flip", "side_nx", "side_nx_flip", "side_py",
+                         "side_py_flip"]
+    assert all(c.outcome == "no collision-free IK solution" for c in pick.candidates[:6])
+    monkeypatch.setattr(ik._Kinematics, "wrist_gap", lambda *args: -np.inf)
+    monkeypatch.setattr(ik._Kinematics, "gripper_sunk", lambda *args: False)
+    unchecked = solve(config, seed=1)
+    assert len(descents) - checked > 2 * checked  # the refused grasps' descents, skipped
+    assert [c.outcome for c in unchecked.actions[0].candidates] == \
+        [c.outcome for c in pick.candidates]
+    for a, b in zip(result.segments, unchecked.segments, strict=True):
+        np.testing.assert_array_equal(a.path, b.path)
