@@ -23,9 +23,9 @@ pyperplan's, and plan lengths against Fast Downward's.  A set's ``ff23_times.csv
 ``--rates`` instead measures h_FF evaluations per second on the selected problems, in this
 process: through the evaluator call the Python searches use (on 2,000 states of a seeded
 random walk) and inside the compiled lazy greedy search (20,000 evaluations, from the
-start again whenever it finds a plan); best of three.  With ``PYTHONPATH`` naming an older
-checkout it measures that one's evaluator (one without the compiled search prints only the
-first figure).
+start again whenever it finds a plan) and in compiled EHC (likewise); best of three.  With
+``PYTHONPATH`` naming an older checkout it measures that one's evaluator (one without a
+compiled search prints only the figures it has).
 """
 
 from __future__ import annotations
@@ -237,7 +237,8 @@ def rates(domain: Path, problem: Path) -> str:
     task = ground_task(d, parse_problem(problem, d))
     evaluate = make_hff(task, "numba")
     rng = random.Random(1)
-    states, state = [], task.init
+    states: list[frozenset[int]] = []
+    state = task.init
     while len(states) < 2000:
         states.append(state)
         ops = [o for o in range(task.n_ops) if task.applicable(state, o)]
@@ -267,7 +268,17 @@ def rates(domain: Path, problem: Path) -> str:
             next(search_kernel.lazy_greedy_steps(task, packed, Deadline(None), stats,
                                                  block=20_000 - stats.evaluated), None)
         best_rate = max(best_rate, stats.evaluated / (time.perf_counter() - t0))
-    return line + f", in the compiled search {best_rate:9,.0f}/s"
+    line += f", in the compiled search {best_rate:9,.0f}/s"
+    if not hasattr(search_kernel, "enforced_hill_climbing"):
+        return line
+    best_rate = 0.0
+    for _ in range(3):
+        stats = SearchStats()
+        t0 = time.perf_counter()
+        while stats.evaluated < 20_000:  # EHC from the start (to its end) until that many
+            search_kernel.enforced_hill_climbing(task, packed, Deadline(None), stats)
+        best_rate = max(best_rate, stats.evaluated / (time.perf_counter() - t0))
+    return line + f", in compiled EHC {best_rate:9,.0f}/s"
 
 
 def main() -> int:

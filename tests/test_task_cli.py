@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -22,8 +23,9 @@ def test_plan_found_exit_0_with_timings_and_warning() -> None:
     proc = tamp_plan(DOMAIN, PROBLEM, "--time-limit", "10")
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith(PLAN)
-    for label in ("; parse:", "; ground:", "; search:", "; expanded: 4, evaluated:"):
+    for label in ("; parse:", "; ground:", "; search:"):
         assert label in proc.stdout
+    assert re.search(r"^; expanded: \d+, evaluated: \d+$", proc.stdout, re.MULTILINE)
     assert "warning:" in proc.stderr and "inferred types" in proc.stderr
 
 

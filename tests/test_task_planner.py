@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import warnings
 from pathlib import Path
 
@@ -274,32 +275,53 @@ def test_auto_backend_switches_to_numba_with_the_same_values(
     assert auto(task.init) == py(task.init) and calls == ["numba"]  # made once
 
 
-@pytest.mark.parametrize(("seconds", "python_calls"), [(0.1, 1), (0.007, 86)])
-def test_auto_backend_switches_at_once_when_the_first_evaluation_predicts_a_long_search(
-        monkeypatch: pytest.MonkeyPatch, seconds: float, python_calls: int) -> None:
+@pytest.mark.parametrize("case", ["long first", "progress", "plateau", "slow progress"])
+def test_auto_backend_switches_when_python_evaluation_predicts_a_long_search(
+        monkeypatch: pytest.MonkeyPatch, case: str) -> None:
+    """The switch to Numba: at once when the first evaluation's time x h predicts a long
+    search, early when the progress so far does, else after SWITCH_AFTER_S of Python."""
     from tamp_mj.task import heuristics
 
-    class Clock:
-        """process_time for heuristics: each evaluation takes ``seconds``."""
+    seconds = 0.1 if case == "long first" else 0.007  # per evaluation
+    first_h = 3 if case == "long first" else 17  # 7 ms x 17 x 4 predicts 0.48 s
+    calls = 0
 
+    class Clock:
         def __init__(self) -> None:
             self.now = 0.0
 
         def process_time(self) -> float:
-            self.now += seconds
+            self.now += seconds  # from one call to the next: an evaluation's time
             return self.now
 
+    def scripted(task: Task, goal: frozenset[int]) -> heuristics.Evaluator:
+        def evaluate(state: frozenset[int], achieved: frozenset[int] | None = None
+                     ) -> heuristics.Evaluation:
+            # h falls by one per evaluation (down to 1) or per ten, or stays on a plateau
+            step = {"plateau": 0, "slow progress": calls // 10}.get(case, calls)
+            return max(first_h - step, 1), [], [], []
+        return evaluate
+
     monkeypatch.setattr(heuristics, "time", Clock())
-    task = ring_task(12, "(visited r9)")  # h = 3 the short way round
+    monkeypatch.setattr(heuristics, "_python_evaluator", scripted)
+    task = ring_task(12, "(visited r9)")
     family = heuristics.HffFamily(task)
     evaluate = family(task.goal)
-    calls = 0
     while not family.compiled:
         evaluate(task.init)
         calls += 1
-    # 0.1 s x h 3 x 4 predicts 1.2 s of Python: switch at once; 0.007 s x 3 x 4 does not,
-    # and the switch comes once the Python evaluations have taken 0.6 s
-    assert calls == python_calls
+    limit, per_h = heuristics.SWITCH_AFTER_S, heuristics.EVALUATIONS_PER_H
+    early = max(heuristics.STALL_EVALUATIONS,
+                math.floor(heuristics.STALL_SHARE * limit / seconds) + 1)
+    expected = {
+        "long first": 1,  # 0.1 s x h 3 x 4 predicts 1.2 s of Python
+        # a unit of h per 7 ms: what is left never predicts more than 0.12 s
+        "progress": math.floor(limit / seconds) + 1,
+        "plateau": early,  # no gain: no end in sight
+        "slow progress": early,  # 15 units to go at 70 ms each
+    }[case]
+    assert (seconds * first_h * per_h > limit) == (case == "long first")
+    assert calls == expected
 
 
 def test_lazy_greedy_finds_a_plan_and_reports_exhaustion() -> None:

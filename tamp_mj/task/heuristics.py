@@ -12,9 +12,10 @@ pruning, sec. 4.3) is optional per call.
 Two evaluators compute the same values: a pure-Python one, and a Numba-compiled one
 (:mod:`tamp_mj.task.hff_kernel`, 7-20x faster per state) whose import and code load
 cost about half a second.  ``backend="auto"`` starts in Python and switches to Numba once
-the Python evaluations have taken :data:`SWITCH_AFTER_S`, or at once when the first one
-predicts that much (:data:`EVALUATIONS_PER_H`): a small problem is solved before NumPy
-or Numba is imported, and a long search pays the load once.
+the Python evaluations have taken :data:`SWITCH_AFTER_S`, at once when the first one
+predicts that much (:data:`EVALUATIONS_PER_H`), or after a quarter of it when the
+progress so far does (:data:`STALL_SHARE`): a small problem is solved before NumPy or
+Numba is imported, and a long search pays the load once.
 """
 
 from __future__ import annotations
@@ -37,12 +38,14 @@ _Explored = tuple[Sequence[int], Sequence[int], int, list[int]]
 Backend = Literal["auto", "python", "numba"]
 
 #: CPU seconds of pure-Python evaluation after which ``backend="auto"`` switches to Numba:
-#: what the switch itself costs (importing NumPy and Numba, loading the cached kernel:
-#: 0.07 + 0.25 + 0.31 s measured), so a search never takes much more than twice as long as
-#: with the better of the two (ski rental).  CPU time, not wall time: on a loaded machine
-#: both sides of the bargain slow down alike, and the choice stays the one a quiet machine
-#: makes (Grid-3, 396 evaluations of 1 ms, stays in Python)
-SWITCH_AFTER_S = 0.6
+#: what the switch itself costs (importing NumPy, and Numba without SciPy
+#: (:mod:`tamp_mj.task.jit`), loading the cached kernel: 0.5 s of CPU from the first
+#: import to the first compiled value, against 0.63 s with SciPy), so a search never
+#: takes much more than twice as long as with the better of the two (ski rental).  CPU
+#: time, not wall time: on a loaded machine both sides of the bargain slow down alike,
+#: and the choice stays the one a quiet machine makes (Grid-3, 396 evaluations of 1 ms,
+#: stays in Python)
+SWITCH_AFTER_S = 0.5
 #: ... and at once when the first evaluation's time x h x this exceeds that: the Python
 #: phase predicted from the plan length h estimates (our IPC searches took 2-250
 #: evaluations per unit of h(init), median 15; 4 moves FreeCell, Zenotravel and Logistics,
@@ -51,6 +54,17 @@ SWITCH_AFTER_S = 0.6
 #: short searches with an early plateau too (Blocksworld-16, Depots-12, Mprime-12: 1-1.5 s
 #: of Numba load for 0.05-0.3 s of Python)
 EVALUATIONS_PER_H = 4
+#: ... and once the Python evaluations have taken this share of SWITCH_AFTER_S (and
+#: :data:`STALL_EVALUATIONS` of them) when the progress so far predicts more: the rest, at
+#: the time per unit of h gained so far, is more than SWITCH_AFTER_S (never a gain, as on
+#: a plateau, predicts no end).  On the 58 IPC problems it saves 0.26-0.36 s in seven
+#: (Childsnack-1, -3 and -5, Rovers-20, Depots-15, Satellite-20, Blocksworld-28) and
+#: costs 0.2-0.5 s in two whose search ends within 400 evaluations of 1-3.5 ms (Grid-3,
+#: Mprime-20: EHC's h gains little until it suddenly reaches the goal); a larger margin
+#: or share loses more than it saves there.  At a tenth, Mprime-12 (0.18 s of Python in
+#: all) would switch too
+STALL_SHARE = 0.25
+STALL_EVALUATIONS = 20
 
 
 def make_hff(task: Task, backend: Backend = "auto",
@@ -71,6 +85,8 @@ class HffFamily:
         #: evaluations run (or will from the next call on) in the Numba kernel
         self.compiled = backend == "numba"
         self.spent = 0.0  # CPU seconds of Python evaluation, over all goals
+        self.evaluations = 0  # ... and their number
+        self._first_h = self._best_h = 0  # the first finite h, and the least
         self._packed: tuple[Any, ...] | None = None
 
     def packed(self) -> tuple[Any, ...]:
@@ -97,15 +113,29 @@ class HffFamily:
                 return current(state, achieved)
             t0 = time.process_time()
             result = python(state, achieved)
-            took = time.process_time() - t0
-            first = not self.spent
-            self.spent += took
-            h = result[0] if result[0] < INF else 0
-            self.compiled = (self.spent > SWITCH_AFTER_S
-                             or first and took * h * EVALUATIONS_PER_H > SWITCH_AFTER_S)
+            self.compiled = self._switch(time.process_time() - t0, result[0])
             return result
 
         return evaluate
+
+    def _switch(self, took: float, h: int) -> bool:
+        """Whether to switch to Numba after a Python evaluation of ``took`` CPU seconds
+        that gave ``h``."""
+        first = not self.evaluations
+        self.evaluations += 1
+        self.spent += took
+        if h < INF:
+            if first:
+                self._first_h = self._best_h = h
+            self._best_h = min(self._best_h, h)
+        if self.spent > SWITCH_AFTER_S:
+            return True
+        if first:
+            return took * self._first_h * EVALUATIONS_PER_H > SWITCH_AFTER_S
+        gain = self._first_h - self._best_h
+        return (self.spent > STALL_SHARE * SWITCH_AFTER_S
+                and self.evaluations >= STALL_EVALUATIONS
+                and self.spent * self._best_h > SWITCH_AFTER_S * gain)
 
 
 def _pack(task: Task) -> tuple[Any, ...]:

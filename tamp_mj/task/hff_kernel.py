@@ -14,7 +14,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numba import njit
+
+from tamp_mj.task.jit import njit
 
 #: the kernel's value for "a goal is unreachable" (or an added goal would be deleted)
 DEAD = -1

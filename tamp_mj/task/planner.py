@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Collection
+from collections.abc import Collection
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Literal
 
 from tamp_mj.task.agenda import goal_agenda
+from tamp_mj.task.anytime import after_first_plan
 from tamp_mj.task.grounding import MAX_ACTIONS, GroundAction, ground
-from tamp_mj.task.heuristics import Evaluator, HffFamily
+from tamp_mj.task.heuristics import Evaluation, HffFamily
 from tamp_mj.task.improve import improve_after_search
 from tamp_mj.task.parser import Domain, Problem
 from tamp_mj.task.search import (
@@ -54,7 +55,8 @@ class PlanStats:
     expanded: int = 0
     evaluated: int = 0
     generated: int = 0
-    search: str = "none"  # "ehc", "ehc+<fallback>" or "<fallback>"
+    search: str = "none"  # "ehc", "ehc+<fallback>" or "<fallback>"; ", then <search>":
+    # the anytime phase's plan replaced EHC's (tamp_mj.task.anytime)
 
 
 @dataclass
@@ -91,7 +93,7 @@ def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
          forbidden: Collection[GroundAction | tuple[str, ...]] = frozenset(),
          ehc: bool = True, fallback: Fallback = "both", weight: float = 5.0,
          plateau_limit: int | None = 4000, max_actions: int = MAX_ACTIONS,
-         improve: bool = True) -> PlanResult:
+         improve: bool = True, anytime: bool = True) -> PlanResult:
     """Solve ``problem``. ``forbidden`` holds GroundAction keys (or actions) to leave out.
 
     Enforced hill-climbing first (``ehc=False`` skips it); when it fails, or after a
@@ -101,7 +103,9 @@ def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
     weighted A* (f = g + weight·h).  Never raises for a search outcome (the status says
     it); a task with more than ``max_actions`` ground actions raises TaskTooLargeError.
     The plan found is then shortened, and improved by plan neighbourhood graph search
-    (:mod:`tamp_mj.task.improve`) unless ``improve`` is False.
+    (:mod:`tamp_mj.task.improve`) unless ``improve`` is False, and replaced by a shorter
+    one from bounded complete searches (:mod:`tamp_mj.task.anytime`) when EHC found it,
+    unless ``anytime`` is False.
     """
     stats = PlanStats()
     deadline = Deadline(time_limit)
@@ -117,7 +121,8 @@ def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
             atoms = " ".join("(" + " ".join(f) + ")" for f in task.unreachable_goals)
             return PlanResult(PlanStatus.UNSOLVABLE, None,
                               f"goal unreachable even ignoring delete effects: {atoms}", stats)
-        ops = _search(task, deadline, ehc, fallback, weight, plateau_limit, stats)
+        family = HffFamily(task)
+        ops = _search(task, family, deadline, ehc, fallback, weight, plateau_limit, stats)
     except TimeLimitReached:
         return PlanResult(PlanStatus.TIME_LIMIT, None,
                           f"time limit of {time_limit:g} s reached", stats)
@@ -136,16 +141,18 @@ def plan(domain: Domain, problem: Problem, *, time_limit: float | None = None,
     if improve:
         ops = improve_after_search(task, ops, stats.evaluated,
                                    stats.ground_time + stats.search_time, deadline.end)
+    if anytime and stats.search == "ehc":  # after a fallback they have had their turn
+        ops = after_first_plan(task, family, ops, stats, deadline, weight)
     return PlanResult(PlanStatus.SOLVED, [task.actions[o] for o in ops],
                       f"plan of {len(ops)} steps", stats)
 
 
-def _search(task: Task, deadline: Deadline, ehc: bool, fallback: Fallback, weight: float,
-            plateau_limit: int | None, stats: PlanStats) -> list[int] | None:
+def _search(task: Task, family: HffFamily, deadline: Deadline, ehc: bool,
+            fallback: Fallback, weight: float, plateau_limit: int | None,
+            stats: PlanStats) -> list[int] | None:
     """EHC along the goal agenda, then the complete fallback from the initial state (as FF
     restarts); ``stats`` is filled in on every exit."""
     search_stats = SearchStats()
-    for_goal = HffFamily(task)
     try:
         if ehc:
             stats.search = "ehc"
@@ -153,7 +160,7 @@ def _search(task: Task, deadline: Deadline, ehc: bool, fallback: Fallback, weigh
             # the agenda saves EHC most dead ends (Blocksworld, Depots) but walks into some
             # others (IPC Depots-15): then EHC on the whole goal, then the rest
             for goals in ([agenda, [task.goal]] if len(agenda) > 1 else [agenda]):
-                ops = _ehc_along(task, goals, for_goal, deadline, search_stats, plateau_limit)
+                ops = _ehc_along(task, goals, family, deadline, search_stats, plateau_limit)
                 if ops is not None:
                     return ops
             search_stats.ehc_failed = True
@@ -161,7 +168,7 @@ def _search(task: Task, deadline: Deadline, ehc: bool, fallback: Fallback, weigh
         else:
             stats.search = fallback
         search_stats.fallback_used = True
-        return _fallback(task, for_goal, fallback, weight, deadline, search_stats)
+        return _fallback(task, family, fallback, weight, deadline, search_stats)
     finally:
         stats.expanded = search_stats.expanded
         stats.evaluated = search_stats.evaluated
@@ -198,17 +205,51 @@ def _fallback(task: Task, family: HffFamily, fallback: Fallback, weight: float,
     return interleave(*searches, turns=turns)
 
 
-def _ehc_along(task: Task, agenda: list[frozenset[int]],
-               for_goal: Callable[[frozenset[int]], Evaluator], deadline: Deadline,
-               stats: SearchStats, plateau_limit: int | None) -> list[int] | None:
+def _ehc_along(task: Task, agenda: list[frozenset[int]], family: HffFamily,
+               deadline: Deadline, stats: SearchStats,
+               plateau_limit: int | None) -> list[int] | None:
     """EHC to each goal set of ``agenda`` in turn, each from where the last one ended."""
     state, ops = task.init, []
     for goal in agenda:
-        part = enforced_hill_climbing(task, for_goal(goal), deadline, stats, plateau_limit,
-                                      state, goal)
+        part = _ehc(task, goal, state, family, deadline, stats, plateau_limit)
         if part is None:
             return None
         for o in part:
             state = task.apply(state, o)
         ops += part
     return ops
+
+
+class _Switched(Exception):
+    """h_FF has just switched to Numba: EHC starts this goal over, compiled."""
+
+
+def _ehc(task: Task, goal: frozenset[int], start: frozenset[int], family: HffFamily,
+         deadline: Deadline, stats: SearchStats, plateau_limit: int | None
+         ) -> list[int] | None:
+    """EHC from ``start`` to ``goal``: in Python until h_FF switches to Numba, then
+    compiled from ``start`` again.  The compiled EHC gives the same plan and counts, so the
+    outcome (counts included: they are set back) does not depend on when the switch
+    comes; it costs the Python phase's evaluations once more, in Numba (Childsnack-5:
+    under 200, a few ms), and saves what a state costs around its evaluation in Python
+    (4,000 of them there)."""
+    if not family.compiled:
+        evaluate = family(goal)
+
+        def until_switch(state: frozenset[int], achieved: frozenset[int] | None = None
+                         ) -> Evaluation:
+            result = evaluate(state, achieved)
+            if family.compiled:
+                raise _Switched
+            return result
+
+        before = stats.expanded, stats.evaluated, stats.generated
+        try:
+            return enforced_hill_climbing(task, until_switch, deadline, stats,
+                                          plateau_limit, start, goal)
+        except _Switched:
+            stats.expanded, stats.evaluated, stats.generated = before
+    from tamp_mj.task import search_kernel
+
+    return search_kernel.enforced_hill_climbing(task, family.packed(), deadline, stats,
+                                                plateau_limit, start, goal)

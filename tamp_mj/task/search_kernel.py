@@ -1,8 +1,9 @@
-"""Lazy greedy best-first search and weighted A* compiled with Numba, over bit-packed states.
+"""Lazy greedy best-first search, weighted A* and EHC compiled with Numba, over bit-packed states.
 
-The same searches as :func:`tamp_mj.task.search.lazy_greedy_steps` and
-:func:`~tamp_mj.task.search.best_first_steps` (same open lists, pop order, boosts and
-counts; tests keep each pair equal), with everything a state costs in Python moved into
+The same searches as :func:`tamp_mj.task.search.lazy_greedy_steps`,
+:func:`~tamp_mj.task.search.best_first_steps` and
+:func:`~tamp_mj.task.search.enforced_hill_climbing` (same open lists, pop order, boosts,
+caches and counts; tests keep each pair equal), with everything a state costs in Python moved into
 one compiled loop that calls the h_FF kernel directly: a state is a row of uint64 words in
 a growable array, duplicate detection is an open-addressing hash table of row numbers, and
 the open lists are binary heaps (of ``h << 32 | entry`` keys for lazy greedy search, of node
@@ -17,13 +18,14 @@ deadline, interleaves other searches and grows the arrays between blocks; the co
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from tamp_mj.task import hff_kernel
-from tamp_mj.task.search import Deadline, SearchStats, Steps
+from tamp_mj.task.jit import njit
+from tamp_mj.task.search import Deadline, SearchStats, Steps, run
 from tamp_mj.task.task import Task
 
 # the search's scalars, one int64 array (indices)
@@ -32,9 +34,16 @@ EXPANDED, EVALUATED, GENERATED, GOAL_STATE, STARTED, STOP = range(8, 14)
 # weighted A*: whose turn, and the expansion under way (state, next and end of its
 # operators, successors' g)
 TURN, CUR, CUR_POS, CUR_END, CUR_G = TURNS0, 14, 15, 16, 17
-N_SCALARS = 18
-# what a block call returns
+# enforced hill-climbing: the plateau search under way (its number, root state, the root's
+# h, the evaluation count that ends it), its queue's head and tail, the plan's length, and
+# the expansion under way in CUR, CUR_POS, CUR_END
+PLATEAU, ROOT, ROOT_H, LIMIT_END, HEAD = SIZE0, SIZE1, TURNS0, TURNS1, BEST
+TAIL, PLAN_LEN = CUR_G, 18
+N_SCALARS = 19
+# what a block call returns (EXHAUSTED: also EHC's failure)
 RUNNING, GROW, SOLVED, EXHAUSTED = range(4)
+#: EHC: a state's cached h when it has none, and the h of a dead end (above any other)
+UNCACHED, FAR = -2, 1 << 30
 
 _ONE = np.uint64(1)
 
@@ -138,12 +147,14 @@ def _is_goal(row: np.ndarray, goal_row: np.ndarray) -> bool:  # pragma: no cover
 @njit(cache=True, nogil=True)
 def _evaluate(rows: np.ndarray, i: int, goal: np.ndarray, is_goal: np.ndarray,
               goal_row: np.ndarray, data: np.ndarray, offsets: np.ndarray, out: np.ndarray,
-              facts: np.ndarray, none: np.ndarray) -> tuple[int, int, int, int]:  # pragma: no cover
-    """h_FF of state ``i`` as the Python evaluator gives it: 0 for a goal state."""
+              facts: np.ndarray, achieved: np.ndarray
+              ) -> tuple[int, int, int, int]:  # pragma: no cover
+    """h_FF of state ``i`` as the Python evaluator gives it: 0 for a goal state
+    (``achieved``: the goals for added-goal deletion, none outside EHC)."""
     if _is_goal(rows[i], goal_row):
         return 0, 0, 0, 0
     k = _facts(rows[i], facts)
-    return hff_kernel.evaluate(facts[:k], none, goal, is_goal, data, offsets, out)
+    return hff_kernel.evaluate(facts[:k], achieved, goal, is_goal, data, offsets, out)
 
 
 @njit(cache=True, nogil=True)
@@ -219,6 +230,14 @@ def _successor(rows: np.ndarray, table: np.ndarray, i: int, prev: int, o: int,
                data: np.ndarray, offsets: np.ndarray) -> bool:  # pragma: no cover
     """Write state ``prev`` after operator ``o`` into row ``i``; True when it is new (it
     is then entered in ``table``)."""
+    _apply(rows, i, prev, o, data, offsets)
+    return _intern(rows, table, i) == i
+
+
+@njit(cache=True, nogil=True)
+def _apply(rows: np.ndarray, i: int, prev: int, o: int, data: np.ndarray,
+           offsets: np.ndarray) -> None:  # pragma: no cover
+    """Write state ``prev`` after operator ``o`` into row ``i``."""
     add_ptr, add = data[offsets[2]:offsets[3]], data[offsets[3]:offsets[4]]
     del_ptr, dele = data[offsets[4]:offsets[5]], data[offsets[5]:offsets[6]]
     rows[i] = rows[prev]
@@ -229,7 +248,6 @@ def _successor(rows: np.ndarray, table: np.ndarray, i: int, prev: int, o: int,
     for j in range(add_ptr[o], add_ptr[o + 1]):
         f = add[j]
         row[f >> 6] |= _ONE << np.uint64(f & 63)
-    return _intern(rows, table, i) == i
 
 
 @njit(cache=True, nogil=True)
@@ -449,6 +467,132 @@ def wastar_block(rows: np.ndarray, parent: np.ndarray, parent_op: np.ndarray,
             stamp[pool[k]] = s
 
 
+@njit(cache=True, nogil=True)
+def _plateau(i: int, h: int, ops_from: int, ops_to: int, limit: int, sc: np.ndarray,
+             seen: np.ndarray, queue_state: np.ndarray,
+             queue_ops: np.ndarray) -> None:  # pragma: no cover
+    """Start the breadth-first plateau search from state ``i`` (value ``h``, helpful
+    operators ``pool[ops_from:ops_to]``), to end after ``limit`` more evaluations
+    (never when negative)."""
+    sc[PLATEAU] += 1
+    seen[i] = sc[PLATEAU]
+    sc[ROOT], sc[ROOT_H] = i, h
+    queue_state[0], queue_ops[0, 0], queue_ops[1, 0] = i, ops_from, ops_to
+    sc[HEAD], sc[TAIL] = 0, 1
+    sc[N_ENTRIES] = sc[PLAN_LEN] + 1
+    sc[LIMIT_END] = sc[EVALUATED] + limit if limit >= 0 else 1 << 62
+    sc[CUR] = -1
+
+
+@njit(cache=True, nogil=True)
+def ehc_block(rows: np.ndarray, parent: np.ndarray, parent_op: np.ndarray,
+              seen: np.ndarray, cached_h: np.ndarray, cached_ops: np.ndarray,
+              table: np.ndarray, queue_state: np.ndarray, queue_ops: np.ndarray,
+              plan: np.ndarray, pool: np.ndarray, sc: np.ndarray, goal: np.ndarray,
+              is_goal: np.ndarray, goal_row: np.ndarray, data: np.ndarray,
+              offsets: np.ndarray, out: np.ndarray, limit: int,
+              budget: int) -> int:  # pragma: no cover
+    """:func:`lazy_greedy_block` for :func:`tamp_mj.task.search.enforced_hill_climbing`
+    (state 0 is the start; EXHAUSTED: EHC failed): plateau searches through helpful
+    operators, each to the first state better than its root, with added-goal deletion,
+    each evaluation without added goals cached per state as the Python search caches it.
+
+    ``seen[s]`` is the plateau search that last generated state ``s`` (its parent link is
+    that search's), so one hash table serves every plateau.  The queue holds (state,
+    helpful operators in the pool) and the plan grows behind it in the same numbering
+    (``sc[N_ENTRIES]`` counts both), so both fit whenever the entries do."""
+    m = offsets[1] - offsets[0] - 1
+    add_ptr, add = data[offsets[2]:offsets[3]], data[offsets[3]:offsets[4]]
+    facts = np.empty(64 * rows.shape[1], np.int32)
+    achieved = np.empty(facts.shape[0], np.int32)
+    if not sc[STARTED]:
+        sc[STARTED] = 1
+        _intern(rows, table, 0)
+        sc[N_STATES] = 1
+        seen[0], cached_h[0] = 0, UNCACHED
+        h, n_help, _, _ = _evaluate(rows, 0, goal, is_goal, goal_row, data, offsets, out,
+                                    facts, achieved[:0])
+        sc[EVALUATED] += 1
+        if h == hff_kernel.DEAD:
+            return EXHAUSTED
+        if h == 0:
+            return SOLVED
+        p = sc[POOL]
+        pool[p:p + n_help] = out[:n_help]
+        sc[POOL] = p + n_help
+        _plateau(0, h, p, p + n_help, limit, sc, seen, queue_state, queue_ops)
+    stop = sc[STOP] = sc[EVALUATED] + budget
+    while sc[EVALUATED] < stop:
+        if sc[CUR] < 0:
+            e = sc[HEAD]
+            if e == sc[TAIL] or sc[EVALUATED] > sc[LIMIT_END]:
+                return EXHAUSTED
+            sc[HEAD] = e + 1
+            sc[EXPANDED] += 1
+            sc[CUR], sc[CUR_POS], sc[CUR_END] = queue_state[e], queue_ops[0, e], queue_ops[1, e]
+        s = sc[CUR]
+        while sc[CUR_POS] < sc[CUR_END]:
+            if _full(sc, rows, table, plan.shape[0], pool, m):
+                return GROW
+            o = pool[sc[CUR_POS]]
+            sc[CUR_POS] += 1
+            i = sc[N_STATES]
+            _apply(rows, i, s, o, data, offsets)
+            j = _intern(rows, table, i)
+            if j == i:
+                sc[N_STATES] = i + 1
+                seen[i], cached_h[i] = 0, UNCACHED
+            elif seen[j] == sc[PLATEAU]:
+                continue
+            seen[j], parent[j], parent_op[j] = sc[PLATEAU], s, o
+            sc[GENERATED] += 1
+            k = 0  # the goals this step newly achieves
+            for x in range(add_ptr[o], add_ptr[o + 1]):
+                a = add[x]
+                if is_goal[a] and not rows[s, a >> 6] & (_ONE << np.uint64(a & 63)):
+                    achieved[k] = a
+                    k += 1
+            if k == 0 and cached_h[j] != UNCACHED:
+                h, p, q = cached_h[j], cached_ops[j, 0], cached_ops[j, 1]
+            else:
+                h, n_help, _, _ = _evaluate(rows, j, goal, is_goal, goal_row, data, offsets,
+                                            out, facts, achieved[:k])
+                sc[EVALUATED] += 1
+                if h == hff_kernel.DEAD:
+                    h, n_help = FAR, 0
+                p = sc[POOL]
+                q = p + n_help
+                pool[p:q] = out[:n_help]
+                sc[POOL] = q
+                if k == 0:
+                    cached_h[j], cached_ops[j, 0], cached_ops[j, 1] = h, p, q
+            if h < sc[ROOT_H]:  # the path root -> j joins the plan
+                steps = 0
+                x = j
+                while x != sc[ROOT]:
+                    steps += 1
+                    x = parent[x]
+                x = j
+                for t in range(sc[PLAN_LEN] + steps - 1, sc[PLAN_LEN] - 1, -1):
+                    plan[t] = parent_op[x]
+                    x = parent[x]
+                sc[PLAN_LEN] += steps
+                if h == 0:
+                    return SOLVED
+                _plateau(j, h, p, q, limit, sc, seen, queue_state, queue_ops)
+                break
+            if h != FAR:
+                e = sc[TAIL]
+                queue_state[e], queue_ops[0, e], queue_ops[1, e] = j, p, q
+                sc[TAIL] = e + 1
+                sc[N_ENTRIES] += 1
+            if sc[EVALUATED] >= stop:
+                return RUNNING
+        else:
+            sc[CUR] = -1
+    return RUNNING
+
+
 def _grown(a: np.ndarray, size: int, axis: int) -> np.ndarray:
     """``a`` with room for ``size`` along ``axis`` (at least doubled), contents kept."""
     shape = list(a.shape)
@@ -467,26 +611,50 @@ def bits(facts: frozenset[int], words: int) -> np.ndarray:
     return row
 
 
+def _path(sc: np.ndarray, by_state: list[np.ndarray], entries: list[np.ndarray]
+          ) -> list[int]:
+    """The plan of a best-first search: the parent links from the goal state back."""
+    parent, parent_op = by_state[1], by_state[2]
+    plan: list[int] = []
+    i = int(sc[GOAL_STATE])
+    while i:
+        plan.append(int(parent_op[i]))
+        i = int(parent[i])
+    plan.reverse()
+    return plan
+
+
+def _ehc_plan(sc: np.ndarray, by_state: list[np.ndarray], entries: list[np.ndarray]
+              ) -> list[int]:
+    """The plan of EHC: kept behind its queue."""
+    return [int(o) for o in entries[2][:sc[PLAN_LEN]]]
+
+
 def _blocks(kernel: Any, task: Task, packed: tuple[Any, ...], deadline: Deadline,
             stats: SearchStats, states: list[np.ndarray], entries: list[np.ndarray],
-            fixed: tuple[Any, ...], block: int, capacity: int) -> Steps:
-    """Drive a compiled search block by block: the initial state is state 0 of the rows,
-    ``states`` are the other arrays indexed by state (first axis), ``entries`` those
-    indexed by open-list entry (last axis), ``fixed`` what follows the scalars."""
+            fixed: tuple[Any, ...], block: int, capacity: int,
+            start: frozenset[int] | None = None, goal_set: frozenset[int] | None = None,
+            plan_of: Callable[[np.ndarray, list[np.ndarray], list[np.ndarray]],
+                              list[int]] = _path) -> Steps:
+    """Drive a compiled search block by block: ``start`` (default the initial state) is
+    state 0 of the rows, ``states`` are the other arrays indexed by state (first axis),
+    ``entries`` those indexed by open-list entry (last axis), ``fixed`` what follows the
+    scalars; ``goal_set`` defaults to the task's goal."""
     n, m, data, offsets = packed
     words = max(1, (n + 63) // 64)
+    goal_set = task.goal if goal_set is None else goal_set
     rows = np.zeros((capacity, words), np.uint64)
-    rows[0] = bits(task.init, words)
+    rows[0] = bits(task.init if start is None else start, words)
     parent = np.zeros(capacity, np.int32)
     parent_op = np.zeros(capacity, np.int32)
     by_state = [rows, parent, parent_op, *states]
     table = np.full(4 * capacity, -1, np.int32)
     pool = np.zeros(max(4 * m, 16 * capacity), np.int32)
     sc = np.zeros(N_SCALARS, np.int64)
-    goal = np.array(sorted(task.goal), np.int32)
+    goal = np.array(sorted(goal_set), np.int32)
     is_goal = np.zeros(n, np.bool_)
     is_goal[goal] = True
-    head = (goal, is_goal, bits(task.goal, words), data, offsets, np.empty(3 * m, np.int32))
+    head = (goal, is_goal, bits(goal_set, words), data, offsets, np.empty(3 * m, np.int32))
     budget = block
     while True:
         deadline.check()
@@ -498,14 +666,7 @@ def _blocks(kernel: Any, task: Task, packed: tuple[Any, ...], deadline: Deadline
         if status == SOLVED:
             if sc[EVALUATED] == sc[STOP]:
                 yield  # as the Python searches: a step ends after its evaluation
-            parent = by_state[1]
-            plan: list[int] = []
-            i = int(sc[GOAL_STATE])
-            while i:
-                plan.append(int(by_state[2][i]))
-                i = int(parent[i])
-            plan.reverse()
-            return plan
+            return plan_of(sc, by_state, entries)
         if status == EXHAUSTED:
             return None
         if status == GROW:
@@ -551,3 +712,20 @@ def best_first_steps(task: Task, packed: tuple[Any, ...], deadline: Deadline,
     return _blocks(wastar_block, task, packed, deadline, stats, states, entries,
                    (np.full(m, -1, np.int32), np.empty(m, np.int32), float(weight)), block,
                    capacity)
+
+
+def enforced_hill_climbing(task: Task, packed: tuple[Any, ...], deadline: Deadline,
+                           stats: SearchStats, plateau_limit: int | None = None,
+                           start: frozenset[int] | None = None,
+                           goal: frozenset[int] | None = None, block: int = 256,
+                           capacity: int = 1 << 12) -> list[int] | None:
+    """The compiled :func:`tamp_mj.task.search.enforced_hill_climbing` (same arguments,
+    plan and counts), the deadline checked every ``block`` evaluations."""
+    states: list[np.ndarray] = [np.zeros(capacity, np.int32), np.zeros(capacity, np.int32),
+                                np.zeros((capacity, 2), np.int64)]
+    entries: list[np.ndarray] = [np.zeros(capacity, np.int32),
+                                 np.zeros((2, capacity), np.int64),
+                                 np.zeros(capacity, np.int32)]
+    limit = -1 if plateau_limit is None else plateau_limit
+    return run(_blocks(ehc_block, task, packed, deadline, stats, states, entries, (limit,),
+                       block, capacity, start, goal, _ehc_plan))
