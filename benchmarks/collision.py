@@ -5,9 +5,10 @@ Two state sets on the shipped kitchen: random torso + arm states with the base a
 home). The bare loop writes qpos (a numpy slice assignment, as a plain script would) and
 calls ``mj_kinematics`` + ``mj_collision`` on the same planning model: MuJoCo's own work per
 check plus the least Python around it (``World.is_valid`` writes the row through a typed
-memoryview, 0.4 us cheaper, so it may run above 1.00x the loop). Target (issue 4): >= 80,000
-arm checks/s through the API, API overhead under 40 %. Best of ``--repeats`` interleaved
-runs (the machine is shared, so single runs are noisy); rates are CPU-time rates.
+memoryview, 0.4 us cheaper, so it may run above 1.00x the loop). Targets: >= 100,000 arm
+checks/s through the API (issue 18; issue 4 asked 80,000), API overhead under 40 %. Best of
+``--repeats`` interleaved runs (the machine is shared, so single runs are noisy); rates are
+CPU-time rates.
 
 ``focused``: the arm states checked inside ``World.focused`` for the torso + arm joints, as
 every motion query of ``plan_motion`` checks them (the pairs that cannot change left out:
@@ -84,10 +85,12 @@ def main() -> int:
             bare_rates.append(_rate(bare, states))
         valid = np.mean([world.is_valid(q) for q in states])
         api, raw = max(api_rates), max(bare_rates)
+        target = (f"; target >= 100,000/s: {'met' if api >= 100_000 else 'NOT met'}"
+                  if label == "torso+arm" else "")
         print(
             f"{label:10s} states {args.states} (valid {valid:.0%}): API {api:,.0f} checks/s, "
             f"bare loop {raw:,.0f} checks/s, API/bare {api / raw:.2f} "
-            f"(overhead {100 * (1 - api / raw):.0f} %)"
+            f"(overhead {100 * (1 - api / raw):.0f} %){target}"
         )
     arm_set = shipped_control_set("tiago_torso_arm_gripper", world.robot)
     arm_joints = list(arm_set.joint_indices)

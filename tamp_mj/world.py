@@ -137,6 +137,10 @@ class World:
             self.model = planning_spec.compile()
         except (ValueError, RuntimeError) as exc:
             raise ModelError(f"cannot build the planning copy of {spec_path}: {exc}") from exc
+        # A check needs one contact per touching pair, its deepest: multi-CCD's extra
+        # points on the flat faces of convex pairs (cylinders here) only cost time (the
+        # base moving about the kitchen 1.06x, same answers: tests/test_world.py).
+        self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
         self._data = mujoco.MjData(self.model)
         self._reaches: dict[tuple[tuple[int, ...], bytes, bytes], Reach | None] = {}
         self._focus: dict[tuple[object, ...],
@@ -524,6 +528,19 @@ class World:
             if pair not in pairs:
                 pairs.append(pair)
         return pairs
+
+    def near_resting_object(self, q: Sequence[float] | np.ndarray, distance: float) -> bool:
+        """Whether the robot or what it carries at ``q`` is closer than ``distance`` (m)
+        beyond the clearances to a resting object (one to grasp, or just let go), the
+        static scene and the floor aside; ``q`` is valid. One collision pass with the
+        clearances raised, as :meth:`collisions` makes."""
+        with self.keeping(self._clearance + distance, self._carried_clearance + distance):
+            d = self._data
+            d.qpos[self._qsel] = self._checked_q(q)
+            mujoco.mj_kinematics(self.model, d)
+            mujoco.mj_collision(self.model, d)
+            pairs = d.contact.geom[self._blocking_contacts(d)]
+            return bool(np.any(self._group[pairs] == OBJECT))
 
     def gripper_gap(self, obj: str, q: Sequence[float] | np.ndarray,
                     link: str | None = None, limit: float = 1.0) -> float:

@@ -625,6 +625,40 @@ def test_grasp_goal_is_joined_by_a_straight_leg_along_the_tool_axis(kitchen) -> 
     assert np.allclose(leg, leg[0] + t[:, None] * (leg[-1] - leg[0]), atol=1e-9)  # straight
 
 
+def test_a_carried_object_on_its_support_is_no_reason_for_a_leg(kitchen) -> None:
+    """Lifting the can from the counter: the start has the fingers 2 cm over the counter
+    and the can standing on it, near contact by the raised clearances, but nothing resting
+    is near, so OMPL plans from the start itself (no leg); the grasp goal of the same arm
+    has its leg (the can between the fingers)."""
+    from tamp_mj.controls import shipped_control_set
+    from tamp_mj.motion import query
+    from tamp_mj.motion.chart import joint_chart
+    from tamp_mj.paths import KITCHEN_SCENE
+    from tamp_mj.world import World
+
+    world = World.load(KITCHEN_SCENE)
+    arm = shipped_control_set("tiago_torso_arm_gripper", world.robot)
+    chart = joint_chart(world, arm, kitchen.top)
+
+    def near(start: np.ndarray, goal: np.ndarray) -> tuple[bool, bool]:
+        q = query._Query(world, chart, "RRTConnect", 1.0, None, 0.05, None, True, False)
+        q.x_start, q.x_goal = chart.from_q(start), chart.from_q(goal)
+        return q.near_contact()
+
+    assert near(kitchen.home, kitchen.top) == (False, True)
+    world.set_config(kitchen.top)
+    world.attach("cokecan_2")
+    lifted = solve_ik(world, arm, Pose(world.tool_pose(kitchen.top).pos + [0, -0.2, 0.15],
+                                       world.tool_pose(kitchen.top).quat), kitchen.top)
+    assert lifted is not None
+    with world.keeping(query.NEAR_CONTACT, query.NEAR_CONTACT):
+        assert not world.is_valid(kitchen.top)  # what the rule without the object says
+    assert near(kitchen.top, lifted) == (False, False)
+    result = plan_motion(world, arm, kitchen.top, lifted, seed=1, direct=False)
+    assert_good_path(world, result, kitchen.top, lifted, 0.05)
+    world.detach("cokecan_2")
+
+
 def test_retreats_back_the_tool_off_or_lift_it_with_its_orientation_kept(kitchen) -> None:
     from tamp_mj.motion import legs
     from tamp_mj.motion.chart import joint_chart

@@ -108,6 +108,30 @@ def test_is_valid_agrees_with_a_full_contact_scan(world: World) -> None:
     assert 0.2 < np.mean(outcomes) < 0.8  # both kinds of state were exercised
 
 
+@pytest.mark.parametrize("carrying", [False, True])
+def test_planning_copy_without_multi_ccd_answers_as_with_it(world: World, carrying: bool) -> None:
+    """The planning copy turns multi-CCD off (one contact per convex pair, its deepest):
+    the same answers as with it, at contact distance and with clearances."""
+    with_it = World.load(KITCHEN_SCENE)
+    with_it.model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
+    assert world.model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
+    if carrying:
+        for w in (world, with_it):
+            w.set_config(_q(COUNTER_A, TOP_GRASP))
+            w.attach("cokecan_2")
+    rng = np.random.default_rng(11)
+    lo, hi = world.robot.lower, world.robot.upper
+    qs = [rng.uniform(lo, hi) for _ in range(1500)]
+    for q in qs:
+        q[0:3] = np.asarray(COUNTER_A) + rng.uniform([-0.4, -0.4, -0.5], [0.4, 0.4, 0.5])
+    for clearances in ((0.0, 0.0), (0.03, 0.0), (0.05, 0.05)):
+        for w in (world, with_it):
+            w.set_clearance(*clearances)
+        answers = [world.is_valid(q) for q in qs]
+        assert answers == [with_it.is_valid(q) for q in qs], clearances
+        assert 0.2 < np.mean(answers) < 0.8
+
+
 class _StateLike:
     """Indexable only, as an OMPL state is: no len, no buffer."""
 
@@ -431,67 +455,107 @@ def test_focus_follows_the_objects_it_was_computed_for(world) -> None:
     assert answers[0] != answers[1]  # the can is in the way of some samples
 
 
-def test_the_arm_base_link_never_touches_the_head_it_is_excluded_from(world) -> None:
-    """tiago.xml excludes arm_1_link against the head links, which collision checks would
-    otherwise test in every arm configuration: a proof that they cannot touch. Their
-    relative pose depends only on the hinges between them (arm_1, head_1, head_2); on a
-    grid over the hinges' ranges no point moves farther than sum(r_j * h_j / 2) from where
-    the nearest grid point has it (r_j: how far the moving geoms reach from hinge j), so
-    the smallest grid distance minus that bound is a lower bound over the whole ranges."""
+def test_near_resting_object_sees_the_can_between_the_fingers_not_the_counter(world) -> None:
+    top = _q(COUNTER_A, TOP_GRASP)
+    assert world.near_resting_object(top, 0.05)  # the can between the fingers
+    assert not world.near_resting_object(_q(COUNTER_A, HOME_ARM), 0.05)
+    world.set_config(top)
+    world.attach("cokecan_2")  # now carried: the counter under it is no resting object
+    with world.keeping(0.05, 0.05):
+        assert not world.is_valid(top)
+    assert not world.near_resting_object(top, 0.05)
+    assert (world.clearance, world.carried_clearance) == (0.0, 0.0)  # restored
+
+
+# Body pairs tiago.xml excludes because they can never touch within the joint ranges:
+# (body, body, grid step: how far (m) a point moves between neighbours, least distance
+# the proof must leave (m)).
+NEVER_TOUCHING = [
+    ("arm_1_link", "head_1_link", 0.02, 0.03),
+    ("arm_1_link", "head_2_link", 0.02, 0.03),
+    ("base_link", "arm_2_link", 0.015, 0.005),
+    ("arm_3_link", "arm_5_link", 0.02, 0.01),
+    ("arm_5_link", "arm_7_link", 0.01, 0.005),
+]
+
+
+@pytest.mark.parametrize(("first", "second", "step", "least"), NEVER_TOUCHING)
+def test_excluded_body_pairs_never_touch(world: World, first: str, second: str, step: float,
+                                         least: float) -> None:
+    """tiago.xml excludes these body pairs, which collision checks would otherwise test in
+    most arm configurations (they sit inside each other's bounding spheres): a proof that
+    they cannot touch. Their relative pose depends only on the joints on the tree path
+    between them; on a grid over those joints' ranges no point moves farther than
+    sum(r_j * h_j / 2) from where the nearest grid point has it (r_j: how far the moving
+    geoms reach from hinge j, 1 for a slide), so the smallest grid distance minus that
+    bound is a lower bound over the whole ranges."""
     m = world.physics_model
-    arm, heads = m.body("arm_1_link").id, (m.body("head_1_link").id, m.body("head_2_link").id)
+    a, b = m.body(first).id, m.body(second).id
     excluded = {(int(s) >> 16, int(s) & 0xFFFF) for s in m.exclude_signature}
-    assert {tuple(sorted((arm, h))) for h in heads} <= excluded
-    joints = [m.joint(n).id for n in ("arm_1_joint", "head_1_joint", "head_2_joint")]
-    assert sorted(_joints_between(m, arm, heads[1])) == sorted(joints)
-    assert all(m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in joints)
+    assert tuple(sorted((a, b))) in excluded
+    common = _common_ancestor(m, a, b)
+    chains = [_chain(m, common, a), _chain(m, common, b)]
+    slide, hinge = int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HINGE)
+    for chain in chains:  # a slide below a hinge would change the hinge's reach
+        kinds = [int(m.jnt_type[j]) for j in chain]
+        assert set(kinds) <= {slide, hinge}
+        assert kinds == sorted(kinds, key=lambda k: k != slide)
     data = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, data, 0)
     mujoco.mj_kinematics(m, data)
-    arm_geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == arm and m.geom_contype[g]]
-    head_geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] in heads
-                  and (m.geom_contype[g] or m.geom_conaffinity[g])]
-    assert arm_geoms and head_geoms
+    geoms = [[g for g in range(m.ngeom) if m.geom_bodyid[g] == body
+              and (m.geom_contype[g] or m.geom_conaffinity[g])] for body in (a, b)]
+    assert geoms[0] and geoms[1]
 
     def reach(geoms: list[int], chain: list[int]) -> list[float]:
-        # per hinge of the chain (top down): farthest geom point from its anchor, through
-        # the anchors below it (distances fixed within each link)
+        # per joint of the chain (top down): 1 for a slide; for a hinge, the farthest geom
+        # point from its anchor, through the anchors below it (fixed within each link)
         anchors = [data.xanchor[j] for j in chain]
         out = []
-        for i in range(len(chain)):
+        for i, j in enumerate(chain):
             via = sum(float(np.linalg.norm(anchors[k + 1] - anchors[k]))
                       for k in range(i, len(chain) - 1))
-            out.append(max(via + float(np.linalg.norm(data.geom_xpos[g] - anchors[-1]))
-                           + float(m.geom_rbound[g]) for g in geoms))
+            out.append(1.0 if int(m.jnt_type[j]) == slide else max(
+                via + float(np.linalg.norm(data.geom_xpos[g] - anchors[-1]))
+                + float(m.geom_rbound[g]) for g in geoms))
         return out
 
-    radius = reach(arm_geoms, joints[:1]) + reach(head_geoms, joints[1:])
-    step = 0.1
-    grids = [np.linspace(lo, hi, int(np.ceil((hi - lo) / step)) + 1)
-             for lo, hi in m.jnt_range[joints]]
+    joints = chains[0] + chains[1]
+    radius = reach(geoms[0], chains[0]) + reach(geoms[1], chains[1])
+    # spacing step / r_j: no point moves more than step from one grid point to the next
+    grids = [np.linspace(lo, hi, int(np.ceil((hi - lo) * r / step)) + 1)
+             for (lo, hi), r in zip(m.jnt_range[joints], radius, strict=True)]
     slack = sum(r * (g[1] - g[0]) / 2 for r, g in zip(radius, grids, strict=True))
+    pairs = [(g, h, float(m.geom_rbound[g] + m.geom_rbound[h]))
+             for g in geoms[0] for h in geoms[1]]
     adr = m.jnt_qposadr[joints]
     closest = np.inf
     for values in itertools.product(*grids):
         data.qpos[adr] = values
         mujoco.mj_kinematics(m, data)
-        closest = min(closest, *(mujoco.mj_geomDistance(m, data, a, h, 1.0, None)
-                                 for a in arm_geoms for h in head_geoms))
-    assert closest - slack > 0.03, (closest, slack)  # tiago.xml says: at least 3 cm
+        for g, h, bound in pairs:
+            # the bounding spheres' gap is a lower bound: exact distances only near
+            apart = float(np.linalg.norm(data.geom_xpos[g] - data.geom_xpos[h])) - bound
+            closest = min(closest, apart if apart > least + slack
+                          else mujoco.mj_geomDistance(m, data, g, h, 1.0, None))
+    assert closest - slack > least, (closest, slack)  # as tiago.xml says
 
 
-def _joints_between(m: mujoco.MjModel, a: int, b: int) -> list[int]:
-    """Joints of the bodies on the tree path from body ``a`` to body ``b`` (their common
-    ancestor's own joints excluded)."""
-    def up(body: int) -> list[int]:
-        chain = [body]
-        while body:
-            body = int(m.body_parentid[body])
-            chain.append(body)
-        return chain
-
-    above_a, above_b = up(a), up(b)
-    common = next(x for x in above_a if x in above_b)
-    bodies = above_a[:above_a.index(common)] + above_b[:above_b.index(common)]
-    return [j for body in bodies
+def _chain(m: mujoco.MjModel, ancestor: int, body: int) -> list[int]:
+    """Joints of the bodies on the tree path from ``ancestor`` (its own joints excluded)
+    down to ``body``, top down."""
+    bodies = []
+    while body != ancestor:
+        bodies.append(body)
+        body = int(m.body_parentid[body])
+    return [j for body in reversed(bodies)
             for j in range(m.body_jntadr[body], m.body_jntadr[body] + m.body_jntnum[body])]
+
+
+def _common_ancestor(m: mujoco.MjModel, a: int, b: int) -> int:
+    above_a = [a]
+    while above_a[-1]:
+        above_a.append(int(m.body_parentid[above_a[-1]]))
+    while b not in above_a:
+        b = int(m.body_parentid[b])
+    return b

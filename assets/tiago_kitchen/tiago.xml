@@ -194,6 +194,13 @@
          collision check a capsule-box test for nothing. -->
     <exclude body1="arm_1_link" body2="head_1_link"/>
     <exclude body1="arm_1_link" body2="head_2_link"/>
+    <!-- Likewise, by the same proof over the joints between each pair (the torso slide,
+         arm_1 and arm_2; arm_4 and arm_5; arm_6 and arm_7): closest on the grid 3.0, 4.1
+         and 1.6 cm, at least 0.8, 2.1 and 0.6 cm over the whole ranges. They pass the
+         bounding-sphere test in a quarter to a half of random arm states. -->
+    <exclude body1="base_link" body2="arm_2_link"/>
+    <exclude body1="arm_3_link" body2="arm_5_link"/>
+    <exclude body1="arm_5_link" body2="arm_7_link"/>
   </contact>
 
   <!-- One position actuator per planning joint, in configuration order. The base gains are

@@ -84,8 +84,10 @@ REPAIR_RANGE = 0.5
 # median planning checks 598 -> 191 and 506 -> 290 (seeds 40-79: 549 -> 174, 527 -> 218);
 # legs of 5, 10, 12 and 20 cm took more (386/360, 306/360, 224/280, 306/282: shorter ones
 # leave the fingers around the can, whose 12 cm pads the edges out of the leg still graze).
-# An end that needs no leg pays for it too (the transfer query's start, the can standing
-# on the counter: 36 -> 66 planning checks).
+# An end that needs no leg pays for it too: the transfer query's start (the can standing
+# on the counter, the fingers 2 cm over it) took 36 -> 66 planning checks and a 20 % longer
+# path with a leg, so an end with an object carried is near contact only by the resting
+# objects (_Query.near_contact; TAMP instances: the same checks either way).
 NEAR_CONTACT = 0.05
 LEG_LENGTH = 0.15
 # Share of the time limit an asymptotically optimal planner spends improving its path (it
@@ -322,13 +324,21 @@ class _Query:
         robot's surroundings beyond the query's clearances, what it carries included:
         checked with both clearances raised by that much, on the whole scene (before the
         focus); False where no leg could be made (a world without the clearance API, a
-        chart that cannot move the tool freely)."""
+        chart that cannot move the tool freely).
+
+        Carrying an object, only resting objects count: near the static scene alone, such
+        an end is the carried object on its support and the fingers over it (a lift or a
+        set-down), and what OMPL's coarse edges graze at a grasp is the object between the
+        fingers, which is now carried (see ``NEAR_CONTACT``)."""
         world = self.world
         keeping = getattr(world, "keeping", None)
         if keeping is None or len(self.chart.lead) < 6:
             return False, False
         start, goal = self.chart.to_q(np.array([self.x_start, self.x_goal]))
         self.checks += 2
+        resting = getattr(world, "near_resting_object", None)
+        if resting is not None and getattr(world, "attached", None):
+            return resting(start, NEAR_CONTACT), resting(goal, NEAR_CONTACT)
         with keeping(world.clearance + NEAR_CONTACT, world.carried_clearance + NEAR_CONTACT):
             return not world.is_valid(start), not world.is_valid(goal)
 
