@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
@@ -49,9 +50,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: subcommands whose process ends at once after its output (:func:`_exit_now`)
+EXIT_AT_ONCE = frozenset({"plan"})
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line ``argv`` (default ``sys.argv[1:]``): its exit code.  From the
+    real command line (``argv`` None), a ``plan`` ends the process itself."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    code = _run(args)
+    if argv is None and args.command in EXIT_AT_ONCE:
+        _exit_now(code)
+    return code
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         return int(args._run(args))
     except TampError as exc:
@@ -62,6 +76,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"tamp-mj {args.command}: interrupted", file=sys.stderr)
         return 130
+
+
+def _exit_now(code: int) -> None:
+    """End the process with ``code`` after flushing its output, without the interpreter's
+    teardown: 7-10 ms of a plan's wall time, 33-43 ms once Numba is loaded (Childsnack-5;
+    whole-process planning time is a benchmark).  Skipped with it are the exit handlers,
+    which in a ``plan`` only release memory (Numba's and llvmlite's: Numba writes its
+    cache when it compiles) and flush ``logging`` (no handlers of ours); the plan file is
+    closed before.  The usual exit is kept where a profiler, tracer or coverage waits for
+    it, and where the output cannot be flushed (a closed pipe: the usual exit reports it)."""
+    if sys.getprofile() is not None or sys.gettrace() is not None or "coverage" in sys.modules:
+        return
+    try:
+        for stream in (sys.stdout, sys.stderr):
+            if stream is not None:  # None: started without it
+                stream.flush()
+    except (OSError, ValueError):
+        return
+    os._exit(code)
 
 
 if __name__ == "__main__":

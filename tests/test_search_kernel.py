@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import warnings
 from pathlib import Path
 
@@ -141,3 +142,70 @@ def test_numba_is_imported_without_scipy_which_still_imports_after() -> None:
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=Path(__file__).resolve().parents[1], check=False)
     assert done.returncode == 0 and done.stdout.strip() == "-1", done.stderr
+
+
+def test_kernel_cache_folder_is_named_after_every_kernel_source(tmp_path: Path) -> None:
+    """Numba checks a cached function against its own file only, and the search kernels
+    hold h_FF's: the folder they are cached in changes with any kernel module's source."""
+    from numba.core.dispatcher import Dispatcher
+
+    from tamp_mj.task import hff_kernel, jit, search_kernel
+
+    package = Path(jit.__file__).parent
+    imports_jit = re.compile(r"^\s*(from tamp_mj\.task\.jit import |from tamp_mj\.task import"
+                             r" .*\bjit\b|import tamp_mj\.task\.jit\b)", re.M)
+    importers = {p.name for p in package.glob("*.py") if imports_jit.search(p.read_text())}
+    assert importers | {"jit.py"} == set(jit.KERNELS)
+    copies = []
+    for name in jit.KERNELS:
+        copies.append(tmp_path / name)
+        copies[-1].write_bytes((package / name).read_bytes())
+    key = jit.cache_key(package / name for name in jit.KERNELS)
+    assert jit.cache_key(copies) == key
+    keys = {key}
+    for copy in copies:
+        copy.write_text(copy.read_text() + "#\n")
+        keys.add(jit.cache_key(copies))
+    assert len(keys) == 1 + len(copies)
+    kernels = [f for module in (hff_kernel, search_kernel) for f in vars(module).values()
+               if isinstance(f, Dispatcher)]
+    assert len(kernels) > 20
+    for kernel in kernels:
+        assert Path(kernel.stats.cache_path).parent.name == f"tamp_mj-{key}"
+
+
+def test_kernel_cache_folder_falls_back_to_a_writable_one(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """As Numba's own folders: the first one that can be written (a read-only install
+    caches in the user's folder), and no cache at all where none can."""
+    from tamp_mj.task import jit
+
+    blocked = tmp_path / "file"
+    blocked.write_text("")  # nothing can be made below a file, not even by root
+    assert jit.cache_folder("k", [blocked / "a", tmp_path / "b"]) == tmp_path / "b" / "tamp_mj-k"
+    assert (tmp_path / "b" / "tamp_mj-k").is_dir()
+    assert jit.cache_folder("k", [blocked / "a"]) is None
+    monkeypatch.setattr(jit, "_folder", lambda: None)
+    uncached = jit.njit(cache=True)(lambda x: x + 1)
+    assert uncached.stats.cache_path is None and uncached(1) == 2
+
+
+def test_kernels_are_cached_under_the_users_numba_cache_dir(tmp_path: Path) -> None:
+    """``NUMBA_CACHE_DIR`` holds the kernels' folder, and is Numba's setting again after
+    they are decorated (a fresh interpreter: Numba reads it at its import)."""
+    import os
+    import subprocess
+    import sys
+
+    from tamp_mj.task import jit
+
+    code = ("from tamp_mj.task import hff_kernel, jit\n"
+            "print(hff_kernel.evaluate.stats.cache_path)\n"
+            "print(jit.config.CACHE_DIR)\n")
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=Path(__file__).resolve().parents[1], env=env, check=False)
+    assert done.returncode == 0, done.stderr
+    path, setting = done.stdout.split("\n")[:2]
+    key = jit.cache_key(Path(jit.__file__).parent / name for name in jit.KERNELS)
+    assert Path(path).parent == tmp_path / f"tamp_mj-{key}" and setting == str(tmp_path)

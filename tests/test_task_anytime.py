@@ -119,14 +119,12 @@ def test_no_budget_or_no_time_keeps_the_first_plan() -> None:
 
 
 def _phase(task: Task, backend: Backend, evaluations: int
-           ) -> tuple[list[int] | None, int, int]:
-    """(plan, evaluated, generated) of the phase.  Expansions are left out: a compiled
-    lazy greedy search cut at its budget has entered its last state in the open lists,
-    one expansion more than its Python twin, which stops before that."""
+           ) -> tuple[list[int] | None, int, int, int]:
+    """(plan, expanded, evaluated, generated) of the phase."""
     stats = SearchStats()
     found = shorter_plan(task, HffFamily(task, backend), 10**6, Deadline(None), stats, 5.0,
                          evaluations)
-    return found and found[1], stats.evaluated, stats.generated
+    return found and found[1], stats.expanded, stats.evaluated, stats.generated
 
 
 @pytest.mark.parametrize("evaluations", [BLOCK, 8 * BLOCK, 9 * BLOCK])
@@ -143,7 +141,7 @@ def test_python_compiled_and_switching_give_the_same_plan_and_counts(
         monkeypatch.setattr(heuristics, "SWITCH_AFTER_S", switch)
         assert _phase(task, "auto", evaluations) == python
     # the searches share the budget, each one's initial state on top
-    found, evaluated, _ = python
+    found, _, evaluated, _ = python
     assert evaluated <= evaluations + 2
     if found is None:
         assert evaluated == 1 + evaluations  # lazy greedy search spent it all

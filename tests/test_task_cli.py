@@ -75,3 +75,19 @@ def test_time_limit_must_be_finite_and_positive() -> None:
         proc = tamp_plan(DOMAIN, PROBLEM, "--time-limit", bad)
         assert proc.returncode == 2, bad
         assert len(proc.stderr.strip().splitlines()) == 1 and "--time-limit" in proc.stderr
+
+
+def test_plan_ends_the_process_after_its_output_but_not_under_a_profiler() -> None:
+    """``tamp-mj plan`` skips the interpreter's teardown (the tests above read its whole
+    output and exit codes that way), except where something waits for the exit: a
+    profiler's report comes after the plan, and main() called in-process returns."""
+    proc = subprocess.run([sys.executable, "-m", "cProfile", "-m", "tamp_mj", "plan",
+                           str(DOMAIN), str(PROBLEM)], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith(PLAN) and "function calls" in proc.stdout
+    code = (f"from tamp_mj.cli import main; print(main(['plan', {str(DOMAIN)!r}, "
+            f"{str(PROBLEM)!r}]), 'returned')")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.stdout.endswith("0 returned\n"), proc.stdout + proc.stderr

@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     s = result.stats
     if result.plan is not None:
         text = "".join(f"{step}\n" for step in result.plan)
-        sys.stdout.write(text)
+        print(text, end="")  # not sys.stdout.write: None when started without stdout
         if args.output is not None:
             with Staging(files=(args.output,)) as staged:
                 staged.file(args.output).write_text(text, encoding="utf-8")

@@ -4,9 +4,9 @@ The same computation as the pure-Python evaluator in :mod:`tamp_mj.task.heuristi
 flat int32 arrays (CSR adjacency lists), so one evaluation allocates a handful of arrays and
 touches each (fact, operator) pair once.  Imported only for tasks whose search outlasts a
 short Python phase, because importing Numba (and loading the cached machine code) costs
-about half a second of process time.  ``cache=True`` keeps the compiled code in
-``__pycache__``, so only the very first run on a machine pays the compilation (a few
-seconds).
+about half a second of process time.  ``cache=True`` keeps the compiled code on disk
+(:mod:`tamp_mj.task.jit` says where), so only the first run on a machine after an edit of
+the kernels pays the compilation (13 s for h_FF and lazy greedy search together).
 """
 
 from __future__ import annotations

@@ -199,7 +199,7 @@ def lazy_greedy(task: Task, evaluate: Callable[..., Evaluation], deadline: Deadl
 
 def lazy_greedy_steps(task: Task, evaluate: Callable[..., Evaluation], deadline: Deadline,
                       stats: SearchStats, boost: int = 1000) -> Steps:
-    """:func:`lazy_greedy`, yielding after each evaluation.
+    """:func:`lazy_greedy`, yielding after each evaluation and the expansion it leads to.
 
     A successor enters the open lists with its parent's h and is evaluated only when popped
     (one evaluation per expansion, not one per successor).  Two open lists, all successors
@@ -213,6 +213,11 @@ def lazy_greedy_steps(task: Task, evaluate: Callable[..., Evaluation], deadline:
     Successors of one state share its h and have consecutive FIFO tie numbers, so a list
     holds one entry per expanded state, ``[h, tie, state, ops, next]``, consumed in place:
     the same order as one heap entry per successor, at a fraction of the pushes.
+
+    A state is expanded (and counted) when its successors enter the open lists, in the
+    step of its evaluation, as Fast Downward's lazy search counts it: a search stopped
+    after any step has expanded every state it evaluated but dead ends and a goal state,
+    in Python as compiled (where the block's last evaluation is expanded before it returns).
     """
     init = task.init
     h, _, applicable, preferred = evaluate(init)
@@ -262,15 +267,14 @@ def lazy_greedy_steps(task: Task, evaluate: Callable[..., Evaluation], deadline:
         deadline.check()
         h, _, applicable, preferred = evaluate(cur)
         stats.evaluated += 1
+        if 0 < h < INF:
+            if h < best:
+                best = h
+                turns[1] -= boost
+            expand(cur, h, applicable, preferred)
         yield
-        if h >= INF:
-            continue
         if not h:
             return _path(parent, cur)
-        if h < best:
-            best = h
-            turns[1] -= boost
-        expand(cur, h, applicable, preferred)
     return None
 
 
