@@ -34,16 +34,9 @@ FUEL = """(define (domain fuel)
   (:action alt3 :parameters () :precondition (n2) :effect (done)))"""
 FUEL_PROBLEM = "(define (problem p) (:domain fuel) (:init (start) (fuel)) (:goal (done)))"
 
-BLOCKS = """(define (domain blocks) (:requirements :strips)
-  (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
-  (:action pick-up :parameters (?x) :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
-  (:action put-down :parameters (?x) :precondition (holding ?x)
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
-  (:action stack :parameters (?x ?y) :precondition (and (holding ?x) (clear ?y))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
-  (:action unstack :parameters (?x ?y) :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))"""
+#: the four-operator blocks world of the repository's PDDL test data
+BLOCKS = (Path(__file__).resolve().parent / "data" / "pddl" / "blocks_untyped"
+          / "domain.pddl").read_text()
 
 
 def tower(n: int) -> str:
@@ -51,7 +44,7 @@ def tower(n: int) -> str:
     blocks = [f"b{i}" for i in range(n)]
     init = " ".join(f"(clear {b}) (ontable {b})" for b in blocks)
     goal = " ".join(f"(on {a} {b})" for a, b in zip(blocks, blocks[1:], strict=False))
-    return (f"(define (problem t) (:domain blocks) (:objects {' '.join(blocks)})"
+    return (f"(define (problem t) (:domain blocks-untyped) (:objects {' '.join(blocks)})"
             f" (:init {init} (handempty)) (:goal (and {goal})))")
 
 

@@ -539,17 +539,10 @@ def test_compiled_search_counts_stay_right_at_a_time_limit() -> None:
         assert stats.expanded >= 1 and stats.generated == stats.evaluated - 1
 
 
-BLOCKS = """(define (domain blocks) (:requirements :strips)
-  (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
-  (:action pick-up :parameters (?x) :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
-  (:action put-down :parameters (?x) :precondition (holding ?x)
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
-  (:action stack :parameters (?x ?y) :precondition (and (holding ?x) (clear ?y))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
-  (:action unstack :parameters (?x ?y) :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))"""
-TOWER = """(define (problem tower) (:domain blocks) (:objects a b c d)
+#: the four-operator blocks world of the repository's PDDL test data
+BLOCKS = (Path(__file__).resolve().parent / "data" / "pddl" / "blocks_untyped"
+          / "domain.pddl").read_text()
+TOWER = """(define (problem tower) (:domain blocks-untyped) (:objects a b c d)
   (:init (clear a) (clear b) (clear c) (clear d) (ontable a) (ontable b) (ontable c)
          (ontable d) (handempty))
   (:goal (and (on a b) (on b c) (on c d))))"""

@@ -21,7 +21,6 @@ Numba's user-wide cache; where none can be written the kernels are compiled unca
 
 from __future__ import annotations
 
-import gc
 import hashlib
 import sys
 import tempfile
@@ -40,11 +39,6 @@ try:
 finally:
     if _hide:
         del sys.modules["scipy"]
-# Numba's import leaves about 60,000 objects that live as long as the process; out of the
-# cyclic collector's sight, interpreter exit (whose collections walk them all) takes
-# 0.02 s instead of 0.14 s, and no full collection during a search walks them either.
-# What else is alive now is frozen too, so cyclic garbage among it is kept to the end
-gc.freeze()
 
 #: Numba's settings, NUMBA_CACHE_DIR's among them (set at Numba's import, hence untyped)
 config: Any = numba_config
