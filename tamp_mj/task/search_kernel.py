@@ -6,8 +6,8 @@ The same searches as :func:`tamp_mj.task.search.lazy_greedy_steps`,
 caches and counts; tests keep each pair equal), with everything a state costs in Python moved into
 one compiled loop that calls the h_FF kernel directly: a state is a row of uint64 words in
 a growable array, duplicate detection is an open-addressing hash table of row numbers, and
-the open lists are binary heaps (of ``h << 32 | entry`` keys for lazy greedy search, of node
-numbers ordered by (f, h, creation) for weighted A*).  In Childsnack-1 the Python search
+the open lists are binary heaps of entry numbers, ordered by (f, h, creation) for weighted
+A* and by (h, creation) for lazy greedy search.  In Childsnack-1 the Python search
 spent about 80% of its time around the evaluations (frozensets, list conversions, per-call
 dispatch) and held 2.8 GB of frozensets.
 
@@ -89,20 +89,34 @@ def rehash(rows: np.ndarray, n_states: int, table: np.ndarray) -> None:  # pragm
 
 
 @njit(cache=True, nogil=True)
-def _push(heap: np.ndarray, size: int, key: np.int64) -> None:  # pragma: no cover
-    i = size
-    while i > 0:
-        up = (i - 1) >> 1
-        if heap[up] <= key:
-            break
-        heap[i] = heap[up]
-        i = up
-    heap[i] = key
+def _before(a: int, b: int, first: np.ndarray, second: np.ndarray) -> bool:  # pragma: no cover
+    """Entry ``a`` comes before ``b``: lower ``first``, then lower ``second``, then created
+    first (weighted A*: f, h; lazy greedy search: h, h)."""
+    if first[a] != first[b]:
+        return first[a] < first[b]
+    if second[a] != second[b]:
+        return second[a] < second[b]
+    return a < b
 
 
 @njit(cache=True, nogil=True)
-def _pop(heap: np.ndarray, size: int) -> None:  # pragma: no cover
-    """Remove the smallest of ``heap[:size]`` (size >= 1)."""
+def _push(heap: np.ndarray, size: int, e: int, first: np.ndarray,
+          second: np.ndarray) -> None:  # pragma: no cover
+    """Add entry ``e`` to ``heap[:size]``, ordered by :func:`_before`."""
+    i = size
+    while i > 0:
+        up = (i - 1) >> 1
+        if not _before(e, heap[up], first, second):
+            break
+        heap[i] = heap[up]
+        i = up
+    heap[i] = e
+
+
+@njit(cache=True, nogil=True)
+def _pop(heap: np.ndarray, size: int, first: np.ndarray,
+         second: np.ndarray) -> None:  # pragma: no cover
+    """Remove the first of ``heap[:size]`` (size >= 1)."""
     last = heap[size - 1]
     size -= 1
     i = 0
@@ -110,9 +124,9 @@ def _pop(heap: np.ndarray, size: int) -> None:  # pragma: no cover
         c = 2 * i + 1
         if c >= size:
             break
-        if c + 1 < size and heap[c + 1] < heap[c]:
+        if c + 1 < size and _before(heap[c + 1], heap[c], first, second):
             c += 1
-        if last <= heap[c]:
+        if not _before(heap[c], last, first, second):
             break
         heap[i] = heap[c]
         i = c
@@ -197,31 +211,31 @@ def _reached(rows: np.ndarray, i: int, prev: int, o: int, parent: np.ndarray,
 
 @njit(cache=True, nogil=True)
 def _expand(i: int, h: int, n_app: int, n_pref: int, m: int, out: np.ndarray,
-            entry_state: np.ndarray, pos: np.ndarray, end: np.ndarray, pool: np.ndarray,
-            heaps: np.ndarray, sc: np.ndarray) -> None:  # pragma: no cover
+            entry_state: np.ndarray, entry_h: np.ndarray, pos: np.ndarray, end: np.ndarray,
+            pool: np.ndarray, heaps: np.ndarray, sc: np.ndarray) -> None:  # pragma: no cover
     """Enter state ``i`` (value ``h``) in the open lists with its applicable operators
     (``out[m:]``) and its preferred ones (``out[2m:]``), under the next tie number."""
     e = sc[N_ENTRIES]
     sc[N_ENTRIES] = e + 1
     sc[EXPANDED] += 1
-    entry_state[e] = i
-    key = (np.int64(h) << 32) | e
+    entry_state[e], entry_h[e] = i, h
     if n_app:
-        _enter(0, e, key, out[m:m + n_app], pos, end, pool, heaps, sc)
+        _enter(0, e, out[m:m + n_app], entry_h, pos, end, pool, heaps, sc)
     if n_pref:
-        _enter(1, e, key, out[2 * m:2 * m + n_pref], pos, end, pool, heaps, sc)
+        _enter(1, e, out[2 * m:2 * m + n_pref], entry_h, pos, end, pool, heaps, sc)
 
 
 @njit(cache=True, nogil=True)
-def _enter(q: int, e: int, key: np.int64, ops: np.ndarray, pos: np.ndarray, end: np.ndarray,
-           pool: np.ndarray, heaps: np.ndarray, sc: np.ndarray) -> None:  # pragma: no cover
+def _enter(q: int, e: int, ops: np.ndarray, entry_h: np.ndarray, pos: np.ndarray,
+           end: np.ndarray, pool: np.ndarray, heaps: np.ndarray,
+           sc: np.ndarray) -> None:  # pragma: no cover
     """Push entry ``e`` with operators ``ops`` (copied to the pool) on open list ``q``."""
     p = sc[POOL]
     pool[p:p + ops.shape[0]] = ops
     pos[q, e] = p
     end[q, e] = p + ops.shape[0]
     sc[POOL] = p + ops.shape[0]
-    _push(heaps[q], sc[SIZE0 + q], key)
+    _push(heaps[q], sc[SIZE0 + q], e, entry_h, entry_h)
     sc[SIZE0 + q] += 1
 
 
@@ -261,11 +275,11 @@ def _full(sc: np.ndarray, rows: np.ndarray, table: np.ndarray, n_entries: int,
 
 @njit(cache=True, nogil=True)
 def lazy_greedy_block(rows: np.ndarray, parent: np.ndarray, parent_op: np.ndarray,
-                      table: np.ndarray, entry_state: np.ndarray, pos: np.ndarray,
-                      end: np.ndarray, heaps: np.ndarray, pool: np.ndarray, sc: np.ndarray,
-                      goal: np.ndarray, is_goal: np.ndarray, goal_row: np.ndarray,
-                      data: np.ndarray, offsets: np.ndarray, out: np.ndarray, boost: int,
-                      budget: int) -> int:  # pragma: no cover
+                      table: np.ndarray, entry_state: np.ndarray, entry_h: np.ndarray,
+                      pos: np.ndarray, end: np.ndarray, heaps: np.ndarray, pool: np.ndarray,
+                      sc: np.ndarray, goal: np.ndarray, is_goal: np.ndarray,
+                      goal_row: np.ndarray, data: np.ndarray, offsets: np.ndarray,
+                      out: np.ndarray, boost: int, budget: int) -> int:  # pragma: no cover
     """Run the lazy greedy search (state 0 is the initial state) until ``budget`` more
     evaluations are done (RUNNING), the arrays need room (GROW: grow them and call again),
     a goal state is evaluated (SOLVED: its number is ``sc[GOAL_STATE]``) or the lists run
@@ -278,7 +292,8 @@ def lazy_greedy_block(rows: np.ndarray, parent: np.ndarray, parent_op: np.ndarra
                                              offsets, out, facts, none)
         if status != RUNNING:
             return status
-        _expand(0, h, n_app, n_pref, m, out, entry_state, pos, end, pool, heaps, sc)
+        _expand(0, h, n_app, n_pref, m, out, entry_state, entry_h, pos, end, pool, heaps,
+                sc)
         sc[BEST] = h
     stop = sc[STOP] = sc[EVALUATED] + budget
     while sc[EVALUATED] < stop:
@@ -292,13 +307,13 @@ def lazy_greedy_block(rows: np.ndarray, parent: np.ndarray, parent_op: np.ndarra
             q = 1 if sc[SIZE1] and sc[TURNS1] < sc[TURNS0] else 0
             sc[TURNS0 + q] += 1
             heap = heaps[q]
-            e = heap[0] & 0xFFFFFFFF
+            e = heap[0]
             p = pos[q, e]
             o = pool[p]
             if p + 1 < end[q, e]:
                 pos[q, e] = p + 1
             else:
-                _pop(heap, sc[SIZE0 + q])
+                _pop(heap, sc[SIZE0 + q], entry_h, entry_h)
                 sc[SIZE0 + q] -= 1
             prev = entry_state[e]
             if _successor(rows, table, i, prev, o, data, offsets):
@@ -316,7 +331,8 @@ def lazy_greedy_block(rows: np.ndarray, parent: np.ndarray, parent_op: np.ndarra
         if h < sc[BEST]:
             sc[BEST] = h
             sc[TURNS1] -= boost
-        _expand(i, h, n_app, n_pref, m, out, entry_state, pos, end, pool, heaps, sc)
+        _expand(i, h, n_app, n_pref, m, out, entry_state, entry_h, pos, end, pool, heaps,
+                sc)
     return RUNNING
 
 
@@ -336,49 +352,6 @@ def _applicable(row: np.ndarray, facts: np.ndarray, data: np.ndarray, offsets: n
 
 
 @njit(cache=True, nogil=True)
-def _before(a: int, b: int, node_f: np.ndarray, node_h: np.ndarray) -> bool:  # pragma: no cover
-    """Node ``a`` comes before ``b``: lower f, then lower h, then created first."""
-    if node_f[a] != node_f[b]:
-        return node_f[a] < node_f[b]
-    if node_h[a] != node_h[b]:
-        return node_h[a] < node_h[b]
-    return a < b
-
-
-@njit(cache=True, nogil=True)
-def _push_node(heap: np.ndarray, size: int, nd: int, node_f: np.ndarray,
-               node_h: np.ndarray) -> None:  # pragma: no cover
-    i = size
-    while i > 0:
-        up = (i - 1) >> 1
-        if not _before(nd, heap[up], node_f, node_h):
-            break
-        heap[i] = heap[up]
-        i = up
-    heap[i] = nd
-
-
-@njit(cache=True, nogil=True)
-def _pop_node(heap: np.ndarray, size: int, node_f: np.ndarray,
-              node_h: np.ndarray) -> None:  # pragma: no cover
-    last = heap[size - 1]
-    size -= 1
-    i = 0
-    while True:
-        c = 2 * i + 1
-        if c >= size:
-            break
-        if c + 1 < size and _before(heap[c + 1], heap[c], node_f, node_h):
-            c += 1
-        if not _before(heap[c], last, node_f, node_h):
-            break
-        heap[i] = heap[c]
-        i = c
-    if size > 0:
-        heap[i] = last
-
-
-@njit(cache=True, nogil=True)
 def _open(i: int, h: int, g: int, weight: float, n_help: int, out: np.ndarray,
           succ: np.ndarray, is_open: np.ndarray, node_f: np.ndarray, node_h: np.ndarray,
           node_g: np.ndarray, node_state: np.ndarray, heaps: np.ndarray, pool: np.ndarray,
@@ -395,7 +368,7 @@ def _open(i: int, h: int, g: int, weight: float, n_help: int, out: np.ndarray,
     node_f[nd] = g + weight * h
     node_h[nd], node_g[nd], node_state[nd] = h, g, i
     for q in range(2 if preferred else 1):
-        _push_node(heaps[q], sc[SIZE0 + q], nd, node_f, node_h)
+        _push(heaps[q], sc[SIZE0 + q], nd, node_f, node_h)
         sc[SIZE0 + q] += 1
 
 
@@ -454,7 +427,7 @@ def wastar_block(rows: np.ndarray, parent: np.ndarray, parent_op: np.ndarray,
         sc[TURN] ^= 1
         q = sc[TURN] if sc[SIZE1] else 0
         nd = heaps[q, 0]
-        _pop_node(heaps[q], sc[SIZE0 + q], node_f, node_h)
+        _pop(heaps[q], sc[SIZE0 + q], node_f, node_h)
         sc[SIZE0 + q] -= 1
         s = node_state[nd]
         if not is_open[s]:
@@ -693,7 +666,7 @@ def lazy_greedy_steps(task: Task, packed: tuple[Any, ...], deadline: Deadline,
     from :mod:`tamp_mj.task.heuristics`), yielding after every ``block`` evaluations;
     returns the plan, or None when the search space is exhausted.  ``stats`` is kept
     current after each block."""
-    entries = [np.zeros(capacity, np.int32)]
+    entries = [np.zeros(capacity, np.int32), np.zeros(capacity, np.int32)]
     entries += [np.zeros((2, capacity), np.int64) for _ in range(3)]
     return _blocks(lazy_greedy_block, task, packed, deadline, stats, [], entries, (boost,),
                    block, capacity)
